@@ -1,0 +1,17 @@
+# teleop_app: everything with a file, a model format, a simulator or a command line.
+add_library(teleop_app STATIC
+  cli/cli.cc
+  cli/fk_command.cc
+  model/source_tree.cc
+  model/urdf_chain_loader.cc
+  sim/mujoco_handles.cc
+  sim/mujoco_log.cc
+)
+target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
+target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(teleop_app
+  PUBLIC teleop_core mujoco::mujoco
+  PRIVATE ${urdfdom_LIBRARIES} CLI11::CLI11 teleop_warnings)
+
+add_executable(teleop main.cc)
+target_link_libraries(teleop PRIVATE teleop_app teleop_warnings)

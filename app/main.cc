@@ -1,0 +1,10 @@
+// teleop: the command-line entry point. Parsing and dispatch live in app/cli.
+#include <iostream>
+
+#include "app/cli/cli.h"
+#include "app/sim/mujoco_log.h"
+
+int main(int argc, char** argv) {
+  teleop::app::RouteMujocoMessagesToStderr();
+  return teleop::app::RunCli(argc, argv, std::cout, std::cerr);
+}

@@ -1,0 +1,7 @@
+# teleop_core: C++17 and Eigen only. No MuJoCo, GL, YAML, files, clocks or device SDKs.
+add_library(teleop_core STATIC
+  kinematics/serial_chain.cc
+  kinematics/touch_kinematics.cc
+)
+target_include_directories(teleop_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(teleop_core PUBLIC Eigen3::Eigen PRIVATE teleop_warnings)

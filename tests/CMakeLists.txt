@@ -1,0 +1,42 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(teleop_test_support STATIC
+  support/allocation_counter.cc
+  support/mujoco_warning_guard.cc
+)
+target_include_directories(teleop_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(teleop_test_support PUBLIC teleop_core mujoco::mujoco GTest::gtest
+  PRIVATE teleop_warnings)
+
+# KDL, the reference implementation for kinematics (agreement tests and benchmarks)
+find_package(orocos_kdl REQUIRED)
+add_library(teleop_kdl_support STATIC support/kdl_chain_from_urdf.cc)
+target_include_directories(teleop_kdl_support PUBLIC ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS}
+  ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(teleop_kdl_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}
+  teleop_core PRIVATE teleop_warnings)
+
+# core: pure unit tests, no MuJoCo
+add_executable(core_tests
+  core/serial_chain_test.cc
+  core/touch_kinematics_test.cc
+)
+target_link_libraries(core_tests PRIVATE teleop_core teleop_test_support GTest::gtest_main
+  teleop_warnings)
+gtest_discover_tests(core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+
+# app: models, loaders, MuJoCo, command line
+add_executable(app_tests
+  app/cli_test.cc
+  app/kdl_agreement_test.cc
+  app/model_agreement_test.cc
+  app/scene_test.cc
+  app/urdf_chain_loader_test.cc
+)
+target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(app_tests PRIVATE teleop_app teleop_test_support teleop_kdl_support
+  GTest::gtest_main teleop_warnings)
+gtest_discover_tests(app_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+
+add_subdirectory(bench)

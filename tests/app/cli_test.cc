@@ -1,0 +1,100 @@
+// `teleop` run in-process: output format, usage errors and exit codes.
+#include "app/cli/cli.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/model/source_tree.h"
+
+namespace teleop::app {
+namespace {
+
+struct CliResult {
+  int code;
+  std::string out, err;
+};
+
+CliResult RunTeleop(std::vector<std::string> args) {
+  args.insert(args.begin(), "teleop");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = RunCli(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+
+TEST(CliTest, FkPrintsHomePose) {
+  const CliResult r = RunTeleop({"fk", "0", "0", "0", "0", "0", "0"});
+  EXPECT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_EQ(
+      r.out,
+      "0.536494000 0.000000000 0.427050000 1.000000000 0.000000000 0.000000000 0.000000000\n");
+}
+
+TEST(CliTest, FkPrintsSleepPoseWithNegativeAngles) {
+  // fact sheet §2 case 1: (0.137089955, 0, 0.105441454), quat (0.968912, 0, 0.247404, 0)
+  const CliResult r = RunTeleop({"fk", "0", "-1.85", "1.55", "0", "0.8", "0"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  std::istringstream line(r.out);
+  double v[7];
+  for (double& x : v) line >> x;
+  EXPECT_NEAR(v[0], 0.137089955, 1e-9);
+  EXPECT_NEAR(v[2], 0.105441454, 1e-9);
+  EXPECT_NEAR(v[3], 0.968912, 1e-6);
+  EXPECT_NEAR(v[5], 0.247404, 1e-6);
+}
+
+TEST(CliTest, FkWithMujocoModelAgreesWithUrdf) {
+  const std::vector<std::string> q = {"0.3", "-0.5", "0.7", "0.2", "1.1", "-0.4"};
+  std::vector<std::string> args = {"fk"};
+  args.insert(args.end(), q.begin(), q.end());
+  const CliResult urdf = RunTeleop(args);
+  args.push_back("--model");
+  args.push_back(DefaultSceneModelPath());
+  const CliResult mjcf = RunTeleop(args);
+  ASSERT_EQ(mjcf.code, kExitOk) << mjcf.err;
+  EXPECT_EQ(urdf.out, mjcf.out);
+}
+
+TEST(CliTest, UsageErrorsExitTwoWithAMessage) {
+  const std::vector<std::vector<std::string>> bad = {
+      {},                                         // no command
+      {"fk"},                                     // no angles
+      {"fk", "0", "0", "0"},                      // too few
+      {"fk", "0", "0", "0", "0", "0", "0", "0"},  // too many
+      {"fk", "0", "x", "0", "0", "0", "0"},       // not a number
+      {"frobnicate"},                             // unknown command
+      {"fk", "0", "0", "0", "0", "0", "0", "--urdf", "/nonexistent.urdf"},
+  };
+  for (const auto& args : bad) {
+    const CliResult r = RunTeleop(args);
+    EXPECT_EQ(r.code, kExitBadInput) << ::testing::PrintToString(args);
+    EXPECT_FALSE(r.err.empty());
+    EXPECT_TRUE(r.out.empty());
+  }
+}
+
+TEST(CliTest, OutOfRangeAndNonFiniteAnglesNameTheJoint) {
+  CliResult r =
+      RunTeleop({"fk", "0", "0", "2.0", "0", "0", "0"});  // elbow upper limit 92° = 1.6057
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("elbow"), std::string::npos) << r.err;
+  r = RunTeleop({"fk", "0", "0", "0", "0", "nan", "0"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("wrist_angle"), std::string::npos) << r.err;
+}
+
+TEST(CliTest, HelpExitsZero) {
+  CliResult r = RunTeleop({"--help"});
+  EXPECT_EQ(r.code, kExitOk);
+  EXPECT_NE(r.out.find("fk"), std::string::npos);
+  r = RunTeleop({"fk", "--help"});
+  EXPECT_EQ(r.code, kExitOk);
+  EXPECT_NE(r.out.find("ee_gripper_link"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace teleop::app

@@ -1,0 +1,7 @@
+# Google Benchmark programs: built with the tests, run by hand (they measure, they do not assert).
+#   build/tests/bench/kinematics_bench
+find_package(benchmark REQUIRED)
+
+add_executable(kinematics_bench kinematics_bench.cc)
+target_link_libraries(kinematics_bench PRIVATE teleop_app teleop_kdl_support benchmark::benchmark
+  teleop_warnings)
