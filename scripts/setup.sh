@@ -9,6 +9,8 @@ packages=(
   g++ cmake make pkg-config
   # core and app libraries
   libeigen3-dev libmujoco-dev liburdfdom-dev libyaml-cpp-dev libcli11-dev
+  # MuJoCo's CMake package config asks for OpenGL even for physics-only use
+  libgl-dev libopengl-dev
   # tests and benchmarks (KDL is the speed and correctness reference)
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
 )
