@@ -20,6 +20,7 @@ target_link_libraries(teleop_kdl_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdo
 # core: pure unit tests, no MuJoCo
 add_executable(core_tests
   core/frame_mapping_test.cc
+  core/gravity_test.cc
   core/serial_chain_test.cc
   core/touch_kinematics_test.cc
 )
@@ -30,6 +31,7 @@ gtest_discover_tests(core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 # app: models, loaders, MuJoCo, command line
 add_executable(app_tests
   app/cli_test.cc
+  app/gravity_mujoco_test.cc
   app/kdl_agreement_test.cc
   app/model_agreement_test.cc
   app/scene_test.cc
