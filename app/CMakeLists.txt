@@ -4,6 +4,9 @@ add_library(teleop_app STATIC
   cli/fk_command.cc
   model/source_tree.cc
   model/urdf_chain_loader.cc
+  report/atomic_file.cc
+  report/csv_log_writer.cc
+  report/json_writer.cc
   sim/mujoco_handles.cc
   sim/mujoco_log.cc
 )

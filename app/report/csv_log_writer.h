@@ -1,0 +1,40 @@
+#pragma once
+/// The per-tick log: a CSV with one header row of named columns (SI units, '/'-separated groups
+/// such as "ee/x" or "q/elbow", the form PlotJuggler and spreadsheet tools open directly) and one
+/// row per logged tick. Numbers are printed in the shortest form that reads back to the same
+/// double (std::to_chars), so the same run gives the same bytes. Written through an AtomicFile.
+
+#include <string>
+#include <vector>
+
+#include "app/report/atomic_file.h"
+
+namespace teleop::app {
+
+class CsvLogWriter {
+ public:
+  /// Opens `path` (as "<path>.partial" until Commit) and writes the header. Throws OutputError.
+  CsvLogWriter(const std::string& path, std::vector<std::string> columns);
+
+  std::size_t num_columns() const { return columns_.size(); }
+  const std::vector<std::string>& columns() const { return columns_; }
+
+  /// Appends one row; `values` must hold num_columns() numbers. Non-finite values print as "nan",
+  /// "inf" or "-inf". Throws OutputError on a short write or a wrong count.
+  void WriteRow(const double* values, std::size_t count);
+  std::size_t rows() const { return rows_; }
+
+  /// Completes the file under its final name.
+  void Commit();
+
+ private:
+  AtomicFile file_;
+  std::vector<std::string> columns_;
+  std::vector<char> line_;
+  std::size_t rows_{0};
+};
+
+/// Appends the shortest round-trip text of `value` to `out` ("nan"/"inf"/"-inf" if not finite).
+void AppendNumber(double value, std::string* out);
+
+}  // namespace teleop::app
