@@ -22,6 +22,7 @@ add_executable(core_tests
   core/frame_mapping_test.cc
   core/gravity_test.cc
   core/serial_chain_test.cc
+  core/synthetic_trace_test.cc
   core/touch_kinematics_test.cc
 )
 target_link_libraries(core_tests PRIVATE teleop_core teleop_test_support GTest::gtest_main
