@@ -1,6 +1,7 @@
 # teleop_core: C++17 and Eigen only. No MuJoCo, GL, YAML, files, clocks or device SDKs.
 add_library(teleop_core STATIC
   dynamics/gravity.cc
+  input/operator_hand.cc
   input/synthetic_trace.cc
   kinematics/serial_chain.cc
   kinematics/touch_kinematics.cc

@@ -21,6 +21,7 @@ target_link_libraries(teleop_kdl_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdo
 add_executable(core_tests
   core/frame_mapping_test.cc
   core/gravity_test.cc
+  core/operator_hand_test.cc
   core/serial_chain_test.cc
   core/synthetic_trace_test.cc
   core/touch_kinematics_test.cc
