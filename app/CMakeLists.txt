@@ -9,6 +9,7 @@ add_library(teleop_app STATIC
   report/json_writer.cc
   sim/mujoco_handles.cc
   sim/mujoco_log.cc
+  sim/mujoco_world.cc
 )
 target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

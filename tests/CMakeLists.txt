@@ -36,6 +36,7 @@ add_executable(app_tests
   app/gravity_mujoco_test.cc
   app/kdl_agreement_test.cc
   app/model_agreement_test.cc
+  app/mujoco_world_test.cc
   app/report_test.cc
   app/scene_test.cc
   app/urdf_chain_loader_test.cc
