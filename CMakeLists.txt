@@ -23,6 +23,7 @@ list(FILTER _mujoco_includes EXCLUDE REGEX "libqhull_r")
 set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_includes}")
 find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 # one warning policy for every target of ours
 add_library(teleop_warnings INTERFACE)

@@ -7,6 +7,7 @@ add_library(teleop_app STATIC
   report/atomic_file.cc
   report/csv_log_writer.cc
   report/json_writer.cc
+  scenario/yaml_fields.cc
   sim/mujoco_handles.cc
   sim/mujoco_log.cc
   sim/mujoco_world.cc
@@ -14,7 +15,7 @@ add_library(teleop_app STATIC
 target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(teleop_app
-  PUBLIC teleop_core mujoco::mujoco
+  PUBLIC teleop_core mujoco::mujoco yaml-cpp
   PRIVATE ${urdfdom_LIBRARIES} CLI11::CLI11 teleop_warnings)
 
 add_executable(teleop main.cc)

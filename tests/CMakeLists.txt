@@ -40,6 +40,7 @@ add_executable(app_tests
   app/report_test.cc
   app/scene_test.cc
   app/urdf_chain_loader_test.cc
+  app/yaml_fields_test.cc
 )
 target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(app_tests PRIVATE teleop_app teleop_test_support teleop_kdl_support

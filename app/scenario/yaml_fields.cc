@@ -1,0 +1,313 @@
+#include "app/scenario/yaml_fields.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "app/report/csv_log_writer.h"
+
+namespace teleop::app {
+namespace {
+
+std::string FormatNumber(double x) {
+  std::string s;
+  AppendNumber(x, &s);
+  return s;
+}
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
+  return out;
+}
+
+// Strict number parsing: the whole scalar must be a finite decimal number.
+bool ParseFinite(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(x)) return false;
+  *out = x;
+  return true;
+}
+
+}  // namespace
+
+bool Range::Contains(double x) const {
+  const bool above = lo_open ? x > lo : x >= lo;
+  const bool below = hi_open ? x < hi : x <= hi;
+  return above && below;
+}
+
+std::string Range::Describe() const {
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (!has_lo && !has_hi) return "a finite number";
+  if (has_lo && !has_hi)
+    return std::string("a number ") + (lo_open ? "> " : ">= ") + FormatNumber(lo);
+  if (!has_lo) return std::string("a number ") + (hi_open ? "< " : "<= ") + FormatNumber(hi);
+  return std::string("a number in ") + (lo_open ? "(" : "[") + FormatNumber(lo) + ", " +
+         FormatNumber(hi) + (hi_open ? ")" : "]");
+}
+
+YamlReader::YamlReader(const YAML::Node& node, std::string file, std::string prefix,
+                       std::vector<std::string> overridden)
+    : node_(node),
+      file_(std::move(file)),
+      prefix_(std::move(prefix)),
+      overridden_(std::move(overridden)) {
+  if (node_ && !node_.IsNull() && !node_.IsMap()) {
+    throw ScenarioError(Where(node_, prefix_) + ": " + (prefix_.empty() ? "the file" : prefix_) +
+                        ": expected a map of keys");
+  }
+}
+
+std::string YamlReader::Where(const YAML::Node& node, const std::string& dotted) const {
+  // a value set on the command line has no position in the file
+  for (const std::string& key : overridden_) {
+    if (dotted == key || dotted.rfind(key + ".", 0) == 0) return "--set " + key;
+  }
+  const YAML::Mark mark = node.Mark();
+  if (mark.line < 0) return file_;
+  return file_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+std::string YamlReader::Dotted(const char* key) const {
+  return prefix_.empty() ? key : prefix_ + "." + key;
+}
+
+void YamlReader::Fail(const char* key, const std::string& message) const {
+  const YAML::Node& map = node_;
+  const YAML::Node child = Has(key) ? map[key] : YAML::Node(YAML::NodeType::Undefined);
+  throw ScenarioError(Where(child ? child : node_, Dotted(key)) + ": " + Dotted(key) + ": " +
+                      message);
+}
+
+YAML::Node YamlReader::Find(const char* key) {
+  used_.emplace_back(key);
+  if (!Has(key)) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& map = node_;  // const lookup never inserts
+  return map[key];
+}
+
+bool YamlReader::Has(const char* key) const {
+  const YAML::Node& map = node_;
+  return map && map.IsMap() && map[key];
+}
+
+double YamlReader::ParseNumber(const char* key, const YAML::Node& node, Range range) const {
+  double x = 0.0;
+  if (!node.IsScalar() || !ParseFinite(node.Scalar(), &x)) {
+    throw ScenarioError(Where(node, Dotted(key)) + ": " + Dotted(key) + ": expected " +
+                        range.Describe() + ", got '" +
+                        (node.IsScalar() ? node.Scalar() : "a list or map") + "'");
+  }
+  if (!range.Contains(x)) {
+    throw ScenarioError(Where(node, Dotted(key)) + ": " + Dotted(key) + ": expected " +
+                        range.Describe() + ", got " + node.Scalar());
+  }
+  return x;
+}
+
+void YamlReader::Number(const char* key, double* value, Range range) {
+  if (const YAML::Node n = Find(key)) *value = ParseNumber(key, n, range);
+}
+
+void YamlReader::Integer(const char* key, int* value, int lo, int hi) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  const double x = ParseNumber(key, n, Range::Closed(lo, hi));
+  if (x != std::floor(x)) {
+    Fail(key,
+         "expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  *value = static_cast<int>(x);
+}
+
+void YamlReader::Unsigned(const char* key, unsigned* value) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  const double x = ParseNumber(key, n, Range::Closed(0, 4294967295.0));
+  if (x != std::floor(x)) Fail(key, "expected a whole number >= 0");
+  *value = static_cast<unsigned>(x);
+}
+
+void YamlReader::Bool(const char* key, bool* value) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  const std::string s = n.IsScalar() ? n.Scalar() : "";
+  if (s == "true") {
+    *value = true;
+  } else if (s == "false") {
+    *value = false;
+  } else {
+    Fail(key, "expected true or false, got '" + s + "'");
+  }
+}
+
+void YamlReader::String(const char* key, std::string* value) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  if (!n.IsScalar()) Fail(key, "expected a string");
+  *value = n.Scalar();
+}
+
+void YamlReader::Choice(const char* key, std::string* value,
+                        const std::vector<std::string>& choices) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  const std::string s = n.IsScalar() ? n.Scalar() : "";
+  if (std::find(choices.begin(), choices.end(), s) == choices.end()) {
+    Fail(key, "expected one of " + Join(choices) + ", got '" + s + "'");
+  }
+  *value = s;
+}
+
+void YamlReader::ReadVector(const char* key, double* out, int n, Range range) {
+  const YAML::Node node = Find(key);
+  if (!node) return;
+  if (!node.IsSequence() || static_cast<int>(node.size()) != n) {
+    Fail(key, "expected a list of " + std::to_string(n) + " numbers");
+  }
+  for (int i = 0; i < n; ++i) out[i] = ParseNumber(key, node[i], range);
+}
+
+void YamlReader::Vector3(const char* key, Eigen::Vector3d* value, Range range) {
+  Eigen::Vector3d v = *value;
+  ReadVector(key, v.data(), 3, range);
+  *value = v;
+}
+
+void YamlReader::Vector6(const char* key, Eigen::Matrix<double, 6, 1>* value, Range range) {
+  Eigen::Matrix<double, 6, 1> v = *value;
+  ReadVector(key, v.data(), 6, range);
+  *value = v;
+}
+
+void YamlReader::Matrix3(const char* key, Eigen::Matrix3d* value) {
+  const YAML::Node node = Find(key);
+  if (!node) return;
+  if (!node.IsSequence() || node.size() != 3) Fail(key, "expected three rows of three numbers");
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r) {
+    const YAML::Node row = node[r];
+    if (!row.IsSequence() || row.size() != 3) Fail(key, "expected three rows of three numbers");
+    for (int c = 0; c < 3; ++c) m(r, c) = ParseNumber(key, row[c], Range::Any());
+  }
+  *value = m;
+}
+
+void YamlReader::Section(const char* key, const std::function<void(YamlReader&)>& visit) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  YamlReader child(n, file_, Dotted(key), overridden_);
+  visit(child);
+  child.RejectUnknownKeys();
+}
+
+void YamlReader::RejectUnknownKeys() const {
+  if (!node_ || !node_.IsMap()) return;
+  for (const auto& item : node_) {
+    const std::string key = item.first.as<std::string>();
+    if (std::find(used_.begin(), used_.end(), key) == used_.end()) {
+      throw ScenarioError(Where(item.first, Dotted(key.c_str())) + ": " + Dotted(key.c_str()) +
+                          ": unknown key (expected one of: " + Join(used_) + ")");
+    }
+  }
+}
+
+void YamlWriter::Numbers(const char* key, const double* values, int n) {
+  *out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (int i = 0; i < n; ++i) *out_ << FormatNumber(values[i]);
+  *out_ << YAML::EndSeq;
+}
+
+void YamlWriter::Number(const char* key, double* value, Range) {
+  *out_ << YAML::Key << key << YAML::Value << FormatNumber(*value);
+}
+void YamlWriter::Integer(const char* key, int* value, int, int) {
+  *out_ << YAML::Key << key << YAML::Value << *value;
+}
+void YamlWriter::Unsigned(const char* key, unsigned* value) {
+  *out_ << YAML::Key << key << YAML::Value << *value;
+}
+void YamlWriter::Bool(const char* key, bool* value) {
+  *out_ << YAML::Key << key << YAML::Value << (*value ? "true" : "false");
+}
+void YamlWriter::String(const char* key, std::string* value) {
+  *out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << *value;
+}
+void YamlWriter::Choice(const char* key, std::string* value, const std::vector<std::string>&) {
+  *out_ << YAML::Key << key << YAML::Value << *value;
+}
+void YamlWriter::Vector3(const char* key, Eigen::Vector3d* value, Range) {
+  Numbers(key, value->data(), 3);
+}
+void YamlWriter::Vector6(const char* key, Eigen::Matrix<double, 6, 1>* value, Range) {
+  Numbers(key, value->data(), 6);
+}
+void YamlWriter::Matrix3(const char* key, Eigen::Matrix3d* value) {
+  *out_ << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+  for (int r = 0; r < 3; ++r) {
+    *out_ << YAML::Flow << YAML::BeginSeq;
+    for (int c = 0; c < 3; ++c) *out_ << FormatNumber((*value)(r, c));
+    *out_ << YAML::EndSeq;
+  }
+  *out_ << YAML::EndSeq;
+}
+void YamlWriter::Section(const char* key, const std::function<void(YamlWriter&)>& visit) {
+  *out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
+  visit(*this);
+  *out_ << YAML::EndMap;
+}
+
+YAML::Node ParseYaml(const std::string& text, const std::string& file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+  }
+}
+
+std::string ApplyOverride(const std::string& assignment, YAML::Node* root) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ScenarioError("--set " + assignment +
+                        ": expected key=value (e.g. haptics.deadband_m=0.003)");
+  }
+  const std::string path = assignment.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError("--set " + assignment + ": the value is not valid YAML: " + e.msg);
+  }
+  // walk the dotted path, creating maps where needed
+  std::vector<std::string> keys;
+  for (std::size_t start = 0; start <= path.size();) {
+    const std::size_t dot = std::min(path.find('.', start), path.size());
+    keys.push_back(path.substr(start, dot - start));
+    if (keys.back().empty()) throw ScenarioError("--set " + assignment + ": empty key in the path");
+    start = dot + 1;
+  }
+  if (!root->IsMap()) {
+    if (root->IsDefined() && !root->IsNull()) {
+      throw ScenarioError("--set " + assignment + ": the scenario is not a map of keys");
+    }
+    *root = YAML::Node(YAML::NodeType::Map);
+  }
+  std::vector<YAML::Node> chain{*root};
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    YAML::Node next = chain.back()[keys[i]];
+    if (next && !next.IsMap()) {
+      throw ScenarioError("--set " + assignment + ": '" + keys[i] + "' is not a section");
+    }
+    if (!next) next = YAML::Node(YAML::NodeType::Map);
+    chain.back()[keys[i]] = next;
+    chain.push_back(next);
+  }
+  chain.back()[keys.back()] = value;
+  return path;
+}
+
+}  // namespace teleop::app

@@ -1,0 +1,122 @@
+#pragma once
+/// Reading and writing config structs as YAML, with every field listed once.
+///
+/// A config struct describes its fields to a visitor (Drake's Serialize idea):
+///
+///   template <class V> void VisitFields(V& v, OneEuroParams* p) {
+///     v.Number("min_cutoff_hz", &p->min_cutoff_hz, Range::Positive());
+///     v.Number("beta", &p->beta, Range::AtLeast(0));
+///   }
+///
+/// YamlReader walks a YAML map with it: each known key is parsed and range-checked where it
+/// stands, absent keys keep the struct's default, and a key nobody asked for is an error. Every
+/// error names the file, line and column, the dotted key and what was expected; the first one
+/// throws ScenarioError. YamlWriter walks the same fields to emit the resolved values.
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace teleop::app {
+
+/// Bad scenario input. what() is the complete message ("file:line:col: key: expected ...").
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// An allowed interval for a number; open or closed at either end.
+struct Range {
+  double lo{-std::numeric_limits<double>::infinity()};
+  double hi{std::numeric_limits<double>::infinity()};
+  bool lo_open{false};
+  bool hi_open{false};
+
+  static Range Any() { return {}; }
+  static Range Positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  static Range AtLeast(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
+  static Range Closed(double lo, double hi) { return {lo, hi}; }
+  bool Contains(double x) const;
+  std::string Describe() const;  ///< "a number > 0", "a number in [0, 1]", ...
+};
+
+class YamlReader {
+ public:
+  /// `file` names the source in messages; `prefix` is the dotted path of `node` ("" at the top);
+  /// `overridden` lists the dotted keys set from the command line (errors there name the --set).
+  YamlReader(const YAML::Node& node, std::string file, std::string prefix,
+             std::vector<std::string> overridden = {});
+
+  void Number(const char* key, double* value, Range range = Range::Any());
+  void Integer(const char* key, int* value, int lo, int hi);
+  void Unsigned(const char* key, unsigned* value);
+  void Bool(const char* key, bool* value);
+  void String(const char* key, std::string* value);
+  /// A string that must be one of `choices`.
+  void Choice(const char* key, std::string* value, const std::vector<std::string>& choices);
+  void Vector3(const char* key, Eigen::Vector3d* value, Range range = Range::Any());
+  void Vector6(const char* key, Eigen::Matrix<double, 6, 1>* value, Range range = Range::Any());
+  /// A 3×3 matrix as three rows of three numbers.
+  void Matrix3(const char* key, Eigen::Matrix3d* value);
+  /// A nested map; `visit` reads its fields. Absent: nothing is read, defaults stay.
+  void Section(const char* key, const std::function<void(YamlReader&)>& visit);
+  /// True if `key` is present (for fields whose meaning depends on another field).
+  bool Has(const char* key) const;
+
+  /// Rejects every key that no visit asked for. Called by Section and by ReadYaml at the end.
+  void RejectUnknownKeys() const;
+
+  /// Throws ScenarioError for `key` at its position: "<where>: <dotted key>: <message>".
+  [[noreturn]] void Fail(const char* key, const std::string& message) const;
+
+ private:
+  YAML::Node Find(const char* key);
+  std::string Where(const YAML::Node& node, const std::string& dotted) const;
+  std::string Dotted(const char* key) const;
+  void ReadVector(const char* key, double* out, int n, Range range);
+  double ParseNumber(const char* key, const YAML::Node& node, Range range) const;
+
+  YAML::Node node_;
+  std::string file_;
+  std::string prefix_;
+  std::vector<std::string> used_;
+  std::vector<std::string> overridden_;
+};
+
+class YamlWriter {
+ public:
+  explicit YamlWriter(YAML::Emitter* out) : out_(out) {}
+
+  void Number(const char* key, double* value, Range = Range::Any());
+  void Integer(const char* key, int* value, int, int);
+  void Unsigned(const char* key, unsigned* value);
+  void Bool(const char* key, bool* value);
+  void String(const char* key, std::string* value);
+  void Choice(const char* key, std::string* value, const std::vector<std::string>&);
+  void Vector3(const char* key, Eigen::Vector3d* value, Range = Range::Any());
+  void Vector6(const char* key, Eigen::Matrix<double, 6, 1>* value, Range = Range::Any());
+  void Matrix3(const char* key, Eigen::Matrix3d* value);
+  void Section(const char* key, const std::function<void(YamlWriter&)>& visit);
+  bool Has(const char*) const { return true; }
+
+ private:
+  void Numbers(const char* key, const double* values, int n);
+  YAML::Emitter* out_;
+};
+
+/// Parses `text` (the contents of `file`) into a YAML node. Throws ScenarioError with the parser's
+/// position.
+YAML::Node ParseYaml(const std::string& text, const std::string& file);
+
+/// Applies one command-line override "dotted.key=value" to `root` (the value is parsed as YAML, so
+/// "[0.3, 0, 0.2]" is a list). Throws ScenarioError naming the override if it is malformed or
+/// walks through something that is not a map.
+/// Returns the dotted key it set.
+std::string ApplyOverride(const std::string& assignment, YAML::Node* root);
+
+}  // namespace teleop::app

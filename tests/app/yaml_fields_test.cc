@@ -1,0 +1,120 @@
+// The YAML field machinery: values, defaults, positions in error messages, overrides, round trip.
+#include "app/scenario/yaml_fields.h"
+
+#include <gtest/gtest.h>
+
+namespace teleop::app {
+namespace {
+
+struct Inner {
+  double gain{1.0};
+  Eigen::Vector3d offset{0, 0, 0};
+};
+struct Outer {
+  std::string name{"x"};
+  int count{3};
+  bool on{false};
+  std::string mode{"a"};
+  Inner inner;
+};
+
+template <class V>
+void VisitFields(V& v, Inner* p) {
+  v.Number("gain", &p->gain, Range::Positive());
+  v.Vector3("offset", &p->offset);
+}
+template <class V>
+void VisitFields(V& v, Outer* p) {
+  v.String("name", &p->name);
+  v.Integer("count", &p->count, 0, 10);
+  v.Bool("on", &p->on);
+  v.Choice("mode", &p->mode, {"a", "b"});
+  v.Section("inner", [&](V& s) { VisitFields(s, &p->inner); });
+}
+
+Outer Read(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  YAML::Node root = ParseYaml(text, "t.yaml");
+  std::vector<std::string> set;
+  for (const auto& o : overrides) set.push_back(ApplyOverride(o, &root));
+  Outer out;
+  YamlReader reader(root, "t.yaml", "", set);
+  VisitFields(reader, &out);
+  reader.RejectUnknownKeys();
+  return out;
+}
+
+std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    Read(text, overrides);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(YamlFieldsTest, ReadsValuesAndKeepsDefaults) {
+  const Outer o = Read("name: box\non: true\ninner: {offset: [0.1, 0, -2]}\n");
+  EXPECT_EQ(o.name, "box");
+  EXPECT_EQ(o.count, 3);
+  EXPECT_TRUE(o.on);
+  EXPECT_EQ(o.inner.gain, 1.0);
+  EXPECT_EQ(o.inner.offset, Eigen::Vector3d(0.1, 0, -2));
+}
+
+TEST(YamlFieldsTest, ErrorsNameFileLineColumnKeyAndExpectation) {
+  EXPECT_EQ(ErrorOf("name: a\ninner:\n  gain: -1\n"),
+            "t.yaml:3:9: inner.gain: expected a number > 0, got -1");
+  EXPECT_EQ(ErrorOf("count: 2.5\n"), "t.yaml:1:8: count: expected a whole number in [0, 10]");
+  EXPECT_EQ(ErrorOf("on: yes\n"), "t.yaml:1:5: on: expected true or false, got 'yes'");
+  EXPECT_EQ(ErrorOf("mode: c\n"), "t.yaml:1:7: mode: expected one of a, b, got 'c'");
+  EXPECT_EQ(ErrorOf("inner: {gain: abc}\n"),
+            "t.yaml:1:15: inner.gain: expected a number > 0, got 'abc'");
+  EXPECT_EQ(ErrorOf("inner: {offset: [1, 2]}\n"),
+            "t.yaml:1:17: inner.offset: expected a list of 3 numbers");
+  EXPECT_EQ(ErrorOf("inner: {gain: .nan}\n"),
+            "t.yaml:1:15: inner.gain: expected a number > 0, got '.nan'");
+}
+
+TEST(YamlFieldsTest, UnknownKeysAreRejectedWithTheKnownOnes) {
+  EXPECT_EQ(ErrorOf("nme: a\n"),
+            "t.yaml:1:1: nme: unknown key (expected one of: name, count, on, mode, inner)");
+  EXPECT_EQ(ErrorOf("inner: {gainn: 2}\n"),
+            "t.yaml:1:9: inner.gainn: unknown key (expected one of: gain, offset)");
+}
+
+TEST(YamlFieldsTest, OverridesReplaceOrAddValues) {
+  const Outer o = Read("inner: {gain: 2}\n", {"inner.gain=5", "inner.offset=[1, 2, 3]", "count=7"});
+  EXPECT_EQ(o.inner.gain, 5.0);
+  EXPECT_EQ(o.inner.offset, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(o.count, 7);
+  EXPECT_EQ(ErrorOf("", {"inner.gain=0"}),
+            "--set inner.gain: inner.gain: expected a number > 0, got 0");
+  EXPECT_THROW(Read("", {"novalue"}), ScenarioError);
+  EXPECT_THROW(Read("name: a\n", {"name.sub=1"}), ScenarioError);  // name is not a section
+  EXPECT_EQ(ErrorOf("", {"inner.bogus=1"}),
+            "--set inner.bogus: inner.bogus: unknown key (expected one of: gain, offset)");
+}
+
+TEST(YamlFieldsTest, MalformedYamlNamesThePosition) {
+  const std::string e = ErrorOf("inner: {gain: 1\nname: [\n");
+  EXPECT_EQ(e.rfind("t.yaml:", 0), 0u) << e;
+  EXPECT_NE(e.find("not valid YAML"), std::string::npos) << e;
+}
+
+TEST(YamlFieldsTest, WriterRoundTrips) {
+  Outer o = Read("name: box\ncount: 9\nmode: b\ninner: {gain: 0.1, offset: [1e-3, 0, 2]}\n");
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  YamlWriter writer(&out);
+  VisitFields(writer, &o);
+  out << YAML::EndMap;
+  const Outer back = Read(out.c_str());
+  EXPECT_EQ(back.name, "box");
+  EXPECT_EQ(back.count, 9);
+  EXPECT_EQ(back.mode, "b");
+  EXPECT_EQ(back.inner.gain, 0.1);
+  EXPECT_EQ(back.inner.offset, Eigen::Vector3d(1e-3, 0, 2));
+}
+
+}  // namespace
+}  // namespace teleop::app
