@@ -1,5 +1,6 @@
 # teleop_core: C++17 and Eigen only. No MuJoCo, GL, YAML, files, clocks or device SDKs.
 add_library(teleop_core STATIC
+  filter/one_euro_filter.cc
   kinematics/serial_chain.cc
   kinematics/touch_kinematics.cc
 )

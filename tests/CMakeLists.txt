@@ -19,6 +19,7 @@ target_link_libraries(teleop_kdl_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdo
 
 # core: pure unit tests, no MuJoCo
 add_executable(core_tests
+  core/one_euro_filter_test.cc
   core/serial_chain_test.cc
   core/touch_kinematics_test.cc
 )
