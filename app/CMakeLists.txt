@@ -1,6 +1,7 @@
 # teleop_app: everything with a file, a model format, a simulator or a command line.
 add_library(teleop_app STATIC
   cli/cli.cc
+  cli/filter_command.cc
   cli/fk_command.cc
   model/source_tree.cc
   model/urdf_chain_loader.cc

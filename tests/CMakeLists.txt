@@ -30,6 +30,7 @@ gtest_discover_tests(core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 # app: models, loaders, MuJoCo, command line
 add_executable(app_tests
   app/cli_test.cc
+  app/filter_command_test.cc
   app/kdl_agreement_test.cc
   app/model_agreement_test.cc
   app/scene_test.cc

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli/filter_command.h"
 #include "app/cli/fk_command.h"
 
 namespace teleop::app {
@@ -15,6 +16,8 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
 
   FkOptions fk_options;
   CLI::App* fk = AddFkCommand(&app, &fk_options);
+  FilterOptions filter_options;
+  CLI::App* filter = AddFilterCommand(&app, &filter_options);
 
   try {
     app.parse(argc, argv);
@@ -35,6 +38,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   }
 
   if (*fk) return RunFk(fk_options, out, err);
+  if (*filter) return RunFilter(filter_options, out, err);
   return kExitBadInput;  // unreachable: require_subcommand(1)
 }
 
