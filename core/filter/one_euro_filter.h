@@ -5,12 +5,13 @@
 ///
 /// Each sample i ≥ 1, with Te the time since the previous sample:
 ///   α(fc) = 1 / (1 + τ/Te),  τ = 1 / (2π fc)
-///   dxᵢ  = (xᵢ − x̂ᵢ₋₁) / Te                           derivative against the previous FILTERED
-///   value dx̂ᵢ = dx̂ᵢ₋₁ + α(d_cutoff)·(dxᵢ − dx̂ᵢ₋₁)        derivative low-pass, fixed cutoff fcᵢ  =
-///   min_cutoff + β·|dx̂ᵢ| x̂ᵢ  = x̂ᵢ₋₁ + α(fcᵢ)·(xᵢ − x̂ᵢ₋₁)
+///   dxᵢ  = (xᵢ − x̂ᵢ₋₁) / Te              (against the previous FILTERED value)
+///   dx̂ᵢ = dx̂ᵢ₋₁ + α(d_cutoff)·(dxᵢ − dx̂ᵢ₋₁)
+///   fcᵢ  = min_cutoff + β·|dx̂ᵢ|
+///   x̂ᵢ  = x̂ᵢ₋₁ + α(fcᵢ)·(xᵢ − x̂ᵢ₋₁)
 /// The first sample (after construction or Reset()) initialises: x̂₀ = x₀, dx̂₀ = 0.
 /// The update is written as x̂ + α(x − x̂), the same as the paper's αx + (1 − α)x̂ up to rounding
-/// (≤ 1e-16 here); this form passes a constant input through exactly.
+/// (≤ 2.2e-16 on the reference vectors); this form passes a constant input through exactly.
 ///
 /// Te comes from one of two sources, fixed at construction:
 ///   - timestamps: the caller passes t_s [s] with every sample and Te = tᵢ − tᵢ₋₁; a timestamp

@@ -5,3 +5,7 @@ find_package(benchmark REQUIRED)
 add_executable(kinematics_bench kinematics_bench.cc)
 target_link_libraries(kinematics_bench PRIVATE teleop_app teleop_kdl_support benchmark::benchmark
   teleop_warnings)
+
+#   build/tests/bench/filter_bench
+add_executable(filter_bench filter_bench.cc)
+target_link_libraries(filter_bench PRIVATE teleop_core benchmark::benchmark teleop_warnings)
