@@ -3,6 +3,7 @@ add_library(teleop_core STATIC
   dynamics/gravity.cc
   input/operator_hand.cc
   input/synthetic_trace.cc
+  filter/one_euro_filter.cc
   kinematics/serial_chain.cc
   kinematics/touch_kinematics.cc
   mapping/frame_mapping.cc

@@ -22,6 +22,7 @@ add_executable(core_tests
   core/frame_mapping_test.cc
   core/gravity_test.cc
   core/operator_hand_test.cc
+  core/one_euro_filter_test.cc
   core/serial_chain_test.cc
   core/synthetic_trace_test.cc
   core/touch_kinematics_test.cc
@@ -34,6 +35,7 @@ gtest_discover_tests(core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 add_executable(app_tests
   app/cli_test.cc
   app/gravity_mujoco_test.cc
+  app/filter_command_test.cc
   app/kdl_agreement_test.cc
   app/model_agreement_test.cc
   app/mujoco_world_test.cc
