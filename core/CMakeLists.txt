@@ -1,5 +1,7 @@
 # teleop_core: C++17 and Eigen only. No MuJoCo, GL, YAML, files, clocks or device SDKs.
 add_library(teleop_core STATIC
+  command/command_stream.cc
+  command/time_profile.cc
   kinematics/serial_chain.cc
   kinematics/touch_kinematics.cc
 )
