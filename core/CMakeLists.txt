@@ -4,6 +4,8 @@ add_library(teleop_core STATIC
   input/operator_hand.cc
   input/synthetic_trace.cc
   filter/one_euro_filter.cc
+  command/command_stream.cc
+  command/time_profile.cc
   kinematics/serial_chain.cc
   kinematics/touch_kinematics.cc
   mapping/frame_mapping.cc

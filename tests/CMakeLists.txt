@@ -25,6 +25,8 @@ add_executable(core_tests
   core/one_euro_filter_test.cc
   core/serial_chain_test.cc
   core/synthetic_trace_test.cc
+  core/command_stream_test.cc
+  core/time_profile_test.cc
   core/touch_kinematics_test.cc
 )
 target_link_libraries(core_tests PRIVATE teleop_core teleop_test_support GTest::gtest_main
