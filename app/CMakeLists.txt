@@ -11,6 +11,7 @@ add_library(teleop_app STATIC
   scenario/yaml_fields.cc
   sim/mujoco_handles.cc
   sim/mujoco_log.cc
+  sim/mujoco_robot.cc
   sim/mujoco_world.cc
 )
 target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})

@@ -40,6 +40,7 @@ add_executable(app_tests
   app/filter_command_test.cc
   app/kdl_agreement_test.cc
   app/model_agreement_test.cc
+  app/mujoco_robot_test.cc
   app/mujoco_world_test.cc
   app/report_test.cc
   app/scene_test.cc
