@@ -42,6 +42,7 @@ add_executable(app_tests
   app/model_agreement_test.cc
   app/mujoco_robot_test.cc
   app/mujoco_world_test.cc
+  app/recorded_trace_test.cc
   app/report_test.cc
   app/scene_test.cc
   app/urdf_chain_loader_test.cc
