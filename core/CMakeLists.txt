@@ -1,5 +1,8 @@
 # teleop_core: C++17 and Eigen only. No MuJoCo, GL, YAML, files, clocks or device SDKs.
 add_library(teleop_core STATIC
+  haptics/haptic_device_spec.cc
+  haptics/passivity_observer.cc
+  haptics/virtual_coupling.cc
   kinematics/serial_chain.cc
   kinematics/touch_kinematics.cc
 )

@@ -19,8 +19,11 @@ target_link_libraries(teleop_kdl_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdo
 
 # core: pure unit tests, no MuJoCo
 add_executable(core_tests
+  core/haptic_device_spec_test.cc
+  core/passivity_observer_test.cc
   core/serial_chain_test.cc
   core/touch_kinematics_test.cc
+  core/virtual_coupling_test.cc
 )
 target_link_libraries(core_tests PRIVATE teleop_core teleop_test_support GTest::gtest_main
   teleop_warnings)

@@ -5,3 +5,7 @@ find_package(benchmark REQUIRED)
 add_executable(kinematics_bench kinematics_bench.cc)
 target_link_libraries(kinematics_bench PRIVATE teleop_app teleop_kdl_support benchmark::benchmark
   teleop_warnings)
+
+# force feedback tick (core only):  build/tests/bench/haptics_bench
+add_executable(haptics_bench haptics_bench.cc)
+target_link_libraries(haptics_bench PRIVATE teleop_core benchmark::benchmark teleop_warnings)
