@@ -6,6 +6,9 @@ add_library(teleop_core STATIC
   filter/one_euro_filter.cc
   command/command_stream.cc
   command/time_profile.cc
+  haptics/haptic_device_spec.cc
+  haptics/passivity_observer.cc
+  haptics/virtual_coupling.cc
   kinematics/serial_chain.cc
   kinematics/touch_kinematics.cc
   mapping/frame_mapping.cc

@@ -23,11 +23,14 @@ add_executable(core_tests
   core/gravity_test.cc
   core/operator_hand_test.cc
   core/one_euro_filter_test.cc
+  core/haptic_device_spec_test.cc
+  core/passivity_observer_test.cc
   core/serial_chain_test.cc
   core/synthetic_trace_test.cc
   core/command_stream_test.cc
   core/time_profile_test.cc
   core/touch_kinematics_test.cc
+  core/virtual_coupling_test.cc
 )
 target_link_libraries(core_tests PRIVATE teleop_core teleop_test_support GTest::gtest_main
   teleop_warnings)

@@ -9,3 +9,6 @@ target_link_libraries(kinematics_bench PRIVATE teleop_app teleop_kdl_support ben
 #   build/tests/bench/filter_bench
 add_executable(filter_bench filter_bench.cc)
 target_link_libraries(filter_bench PRIVATE teleop_core benchmark::benchmark teleop_warnings)
+# force feedback tick (core only):  build/tests/bench/haptics_bench
+add_executable(haptics_bench haptics_bench.cc)
+target_link_libraries(haptics_bench PRIVATE teleop_core benchmark::benchmark teleop_warnings)
