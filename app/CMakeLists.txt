@@ -10,6 +10,7 @@ add_library(teleop_app STATIC
   report/atomic_file.cc
   report/csv_log_writer.cc
   report/json_writer.cc
+  scenario/scenario_loader.cc
   scenario/yaml_fields.cc
   sim/mujoco_handles.cc
   sim/mujoco_log.cc

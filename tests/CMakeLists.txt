@@ -47,6 +47,7 @@ add_executable(app_tests
   app/mujoco_world_test.cc
   app/recorded_trace_test.cc
   app/report_test.cc
+  app/scenario_loader_test.cc
   app/scene_test.cc
   app/urdf_chain_loader_test.cc
   app/yaml_fields_test.cc

@@ -65,6 +65,8 @@ class YamlReader {
   void Matrix3(const char* key, Eigen::Matrix3d* value);
   /// A nested map; `visit` reads its fields. Absent: nothing is read, defaults stay.
   void Section(const char* key, const std::function<void(YamlReader&)>& visit);
+  /// Marks `key` as known without reading it (a caller reads it another way).
+  void Skip(const char* key) { used_.emplace_back(key); }
   /// True if `key` is present (for fields whose meaning depends on another field).
   bool Has(const char* key) const;
 

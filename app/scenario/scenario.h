@@ -1,0 +1,99 @@
+#pragma once
+/// A scenario: everything one `teleop run` needs, as plain config structs (the core ones where a
+/// core stage consumes them). Loaded from YAML by LoadScenario (scenario_loader.h); every field
+/// has a default, so a scenario file only says what differs.
+
+#include <string>
+#include <vector>
+
+#include "core/command/time_profile.h"
+#include "core/filter/one_euro_filter.h"
+#include "core/haptics/passivity_observer.h"
+#include "core/haptics/virtual_coupling.h"
+#include "core/input/operator_hand.h"
+#include "core/input/synthetic_trace.h"
+#include "core/mapping/frame_mapping.h"
+#include "core/types.h"
+
+namespace teleop::app {
+
+struct RatesConfig {
+  double haptic_hz{1000.0};    ///< pipeline ticks per second
+  double command_hz{40.0};     ///< servo goals per second (Sync Write rate)
+  double physics_dt_s{0.001};  ///< MuJoCo timestep; the haptic period is a whole multiple
+  int log_every{1};            ///< one log row every N haptic ticks
+};
+
+struct RobotConfig {
+  std::string backend{"sim"};  ///< sim | hardware
+  std::string model;           ///< MJCF scene (default: models/scene_box.xml of the source tree)
+  std::string urdf;            ///< URDF of the arm (default: models/vx300s/vx300s.urdf)
+  std::string port{"/dev/ttyDXL"};  ///< serial port of the Dynamixel bus (hardware)
+  JointVector q_initial{(JointVector() << 0.0, -0.96, 1.16, 0.0, -0.3, 0.0).finished()};
+  double settle_s{1.0};  ///< simulation only: settle under gravity before t = 0
+};
+
+struct MasterConfig {
+  std::string source{"synthetic"};  ///< synthetic | recorded | touch | udp
+  SyntheticTraceParams synthetic;
+  std::string recorded_file;     ///< CSV for source: recorded
+  bool operator_enabled{false};  ///< hand model: the feedback force moves the stylus
+  OperatorHandParams operator_hand;
+};
+
+struct MappingConfig {
+  FrameMappingParams params;
+  std::string rotation{"touch_to_robot"};  ///< a preset name, or "matrix" (then params.R_BD)
+  /// Re-anchor at start so the stylus's first sample maps onto the arm's present end effector
+  /// (otherwise the absolute mapping with offset_m applies from the first tick).
+  bool anchor_at_start{true};
+};
+
+struct FilterConfig {
+  bool enabled{true};
+  OneEuroParams3 params;
+};
+
+struct CommandConfig {
+  TimeProfileParams profile;
+  double stale_after_s{0.1};
+};
+
+struct HapticsConfig {
+  VirtualCouplingParams coupling;     ///< R_BD and force_scale are taken from the mapping
+  std::string reference{"expected"};  ///< raw | expected
+  bool passivity_enabled{false};
+  PassivityObserverParams passivity;
+};
+
+struct FaultsConfig {
+  double latency_s{0.0};  ///< stylus samples arrive this late
+  double jitter_s{0.0};   ///< plus a seeded uniform [0, jitter] delay
+  double drop_rate{0.0};  ///< fraction of samples lost
+  double noise_m{0.0};    ///< white noise added to the stylus position
+};
+
+/// One `expect:` line: a summary figure and its bounds.
+struct Expectation {
+  std::string metric;  ///< a dotted summary key, e.g. "feedback.free_space_rms_n"
+  double min{-1e300};
+  double max{1e300};
+};
+
+struct Scenario {
+  std::string name;
+  std::string source_path;  ///< the file it was loaded from
+  double duration_s{8.0};
+  unsigned seed{7};
+  RatesConfig rates;
+  RobotConfig robot;
+  MasterConfig master;
+  MappingConfig mapping;
+  FilterConfig filter;
+  CommandConfig command;
+  HapticsConfig haptics;
+  FaultsConfig faults;
+  std::vector<Expectation> expect;
+};
+
+}  // namespace teleop::app

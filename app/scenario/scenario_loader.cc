@@ -1,0 +1,325 @@
+#include "app/scenario/scenario_loader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/model/source_tree.h"
+
+namespace teleop::app {
+namespace {
+
+// ---- the fields of every section, listed once for reading and writing ----
+
+template <class V>
+void VisitFields(V& v, OneEuroParams* p) {
+  v.Number("min_cutoff_hz", &p->min_cutoff_hz, Range::Positive());
+  v.Number("beta", &p->beta, Range::AtLeast(0));
+  v.Number("d_cutoff_hz", &p->d_cutoff_hz, Range::Positive());
+}
+
+template <class V>
+void VisitFields(V& v, FilterConfig* p) {
+  v.Bool("enabled", &p->enabled);
+  VisitFields(v, &p->params.axis);
+  std::string mode = p->params.mode == OneEuroVectorMode::kPerAxis ? "per_axis" : "shared_cutoff";
+  v.Choice("mode", &mode, {"per_axis", "shared_cutoff"});
+  p->params.mode =
+      mode == "per_axis" ? OneEuroVectorMode::kPerAxis : OneEuroVectorMode::kSharedCutoff;
+}
+
+template <class V>
+void VisitFields(V& v, RatesConfig* p) {
+  v.Number("haptic_hz", &p->haptic_hz, Range::Closed(1, 10000));
+  v.Number("command_hz", &p->command_hz, {0, 1000, true, false});
+  v.Number("physics_dt_s", &p->physics_dt_s, {0, 0.01, true, false});
+  v.Integer("log_every", &p->log_every, 1, 1000000);
+}
+
+template <class V>
+void VisitFields(V& v, RobotConfig* p) {
+  v.Choice("backend", &p->backend, {"sim", "hardware"});
+  v.String("model", &p->model);
+  v.String("urdf", &p->urdf);
+  v.String("port", &p->port);
+  v.Vector6("q_initial", &p->q_initial, Range::Closed(-M_PI, M_PI));
+  v.Number("settle_s", &p->settle_s, Range::Closed(0, 60));
+}
+
+template <class V>
+void VisitFields(V& v, TremorParams* p) {
+  v.Number("amplitude_m", &p->amplitude_m, Range::Closed(0, 0.01));
+  v.Number("min_hz", &p->min_hz, Range::Positive());
+  v.Number("max_hz", &p->max_hz, Range::Positive());
+  v.Number("noise_m", &p->noise_m, Range::Closed(0, 0.01));
+}
+
+template <class V>
+void VisitFields(V& v, SyntheticTraceParams* p) {
+  std::string kind = ToString(p->kind);
+  v.Choice("kind", &kind, {"hold", "line", "circle", "approach_and_press"});
+  ParseTraceKind(kind, &p->kind);
+  const Range position = Range::Closed(-0.5, 0.5);
+  v.Vector3("start_m", &p->start_m, position);
+  v.Vector3("end_m", &p->end_m, position);
+  v.Number("period_s", &p->period_s, Range::Positive());
+  v.Number("radius_m", &p->radius_m, Range::Closed(0, 0.5));
+  v.Number("frequency_hz", &p->frequency_hz, Range::Closed(0, 20));
+  v.Vector3("axis", &p->axis);
+  v.Vector3("above_m", &p->above_m, position);
+  v.Vector3("press_m", &p->press_m, position);
+  v.Number("start_delay_s", &p->start_delay_s, Range::AtLeast(0));
+  v.Number("approach_s", &p->approach_s, Range::Positive());
+  v.Number("descend_s", &p->descend_s, Range::Positive());
+  v.Number("hold_s", &p->hold_s, Range::AtLeast(0));
+  v.Number("ascend_s", &p->ascend_s, Range::Positive());
+  v.Number("retreat_s", &p->retreat_s, Range::Positive());
+  v.Section("tremor", [&](V& s) { VisitFields(s, &p->tremor); });
+}
+
+template <class V>
+void VisitFields(V& v, OperatorHandParams* p) {
+  v.Number("mass_kg", &p->mass_kg, Range::Positive());
+  v.Number("stiffness_n_per_m", &p->stiffness_n_per_m, Range::Positive());
+  v.Number("damping_ns_per_m", &p->damping_ns_per_m, Range::AtLeast(0));
+}
+
+template <class V>
+void VisitFields(V& v, MasterConfig* p) {
+  v.Choice("source", &p->source, {"synthetic", "recorded", "touch", "udp"});
+  v.Section("synthetic", [&](V& s) {
+    VisitFields(s, &p->synthetic);
+    s.Unsigned("seed", &p->synthetic.seed);
+  });
+  v.Section("recorded", [&](V& s) { s.String("file", &p->recorded_file); });
+  v.Section("operator", [&](V& s) {
+    s.Bool("enabled", &p->operator_enabled);
+    VisitFields(s, &p->operator_hand);
+  });
+}
+
+template <class V>
+void VisitFields(V& v, MappingConfig* p) {
+  v.Number("scale", &p->params.scale, Range::Positive());
+  v.Choice("rotation", &p->rotation, {"touch_to_robot", "identity", "matrix"});
+  if (p->rotation == "matrix") v.Matrix3("matrix", &p->params.R_BD);  // rows of R_BD
+  v.Vector3("offset_m", &p->params.p_BD_m, Range::Closed(-2, 2));
+  v.Number("force_scale", &p->params.force_scale, Range::Positive());
+  v.Bool("map_orientation", &p->params.map_orientation);
+  v.Vector3("workspace_min_m", &p->params.workspace_min_m, Range::Closed(-2, 2));
+  v.Vector3("workspace_max_m", &p->params.workspace_max_m, Range::Closed(-2, 2));
+  v.Bool("anchor_at_start", &p->anchor_at_start);
+}
+
+template <class V>
+void VisitFields(V& v, CommandConfig* p) {
+  v.Number("moving_time_s", &p->profile.moving_time_s,
+           Range::Closed(0, TimeProfileParams::kMaxTime_s));
+  v.Number("accel_time_s", &p->profile.accel_time_s,
+           Range::Closed(0, TimeProfileParams::kMaxTime_s));
+  v.Number("stale_after_s", &p->stale_after_s, {0, 3600, true, false});
+}
+
+template <class V>
+void VisitFields(V& v, HapticsConfig* p) {
+  VirtualCouplingParams& c = p->coupling;
+  v.Number("stiffness_n_per_m", &c.stiffness_n_per_m, Range::Closed(0, 1e5));
+  v.Number("deadband_m", &c.deadband_m, Range::Closed(0, 0.1));
+  v.Number("damping_ns_per_m", &c.damping_ns_per_m, Range::Closed(0, 100));
+  v.Number("max_force_n", &c.max_force_n, {0, 100, true, false});
+  v.Number("ramp_time_s", &c.ramp_time_s, Range::Closed(0, 60));
+  v.Choice("reference", &p->reference, {"raw", "expected"});
+  v.Section("passivity", [&](V& s) {
+    s.Bool("enabled", &p->passivity_enabled);
+    s.Number("alpha_max_ns_per_m", &p->passivity.alpha_max_ns_per_m, {0, 1e4, true, false});
+    s.Number("v_eps_m_per_s", &p->passivity.v_eps_m_per_s, Range::Closed(0, 1));
+  });
+}
+
+template <class V>
+void VisitFields(V& v, FaultsConfig* p) {
+  v.Number("latency_s", &p->latency_s, Range::Closed(0, 1));
+  v.Number("jitter_s", &p->jitter_s, Range::Closed(0, 1));
+  v.Number("drop_rate", &p->drop_rate, Range::Closed(0, 1));
+  v.Number("noise_m", &p->noise_m, Range::Closed(0, 0.01));
+}
+
+template <class V>
+void VisitFields(V& v, Scenario* s) {
+  v.String("name", &s->name);
+  v.Number("duration_s", &s->duration_s, {0, 3600, true, false});
+  v.Unsigned("seed", &s->seed);
+  v.Section("rates", [&](V& x) { VisitFields(x, &s->rates); });
+  v.Section("robot", [&](V& x) { VisitFields(x, &s->robot); });
+  v.Section("master", [&](V& x) { VisitFields(x, &s->master); });
+  v.Section("mapping", [&](V& x) { VisitFields(x, &s->mapping); });
+  v.Section("filter", [&](V& x) { VisitFields(x, &s->filter); });
+  v.Section("command", [&](V& x) { VisitFields(x, &s->command); });
+  v.Section("haptics", [&](V& x) { VisitFields(x, &s->haptics); });
+  v.Section("faults", [&](V& x) { VisitFields(x, &s->faults); });
+}
+
+// ---- checks across fields, after reading ----
+
+std::string ResolvePath(const std::string& scenario_path, const std::string& path) {
+  if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(scenario_path).parent_path() / path).lexically_normal().string();
+}
+
+void RequireFile(const std::string& file, const std::string& key, const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) {
+    throw ScenarioError(file + ": " + key + ": no such file '" + path + "'");
+  }
+}
+
+void Check(const std::string& file, const std::string& section, const std::string& error) {
+  if (!error.empty()) throw ScenarioError(file + ": " + section + ": " + error);
+}
+
+void CheckScenario(const std::string& file, Scenario* s) {
+  const RatesConfig& r = s->rates;
+  const double ratio = 1.0 / (r.haptic_hz * r.physics_dt_s);
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 || std::round(ratio) < 1) {
+    throw ScenarioError(file +
+                        ": rates: the haptic period 1/haptic_hz must be a whole multiple "
+                        "of physics_dt_s");
+  }
+  if (r.command_hz > r.haptic_hz) {
+    throw ScenarioError(file + ": rates.command_hz: expected at most haptic_hz (" +
+                        std::to_string(r.haptic_hz) + ")");
+  }
+  if (s->name.empty()) {
+    s->name = std::filesystem::path(file).stem().string();
+  }
+  if (s->name.find_first_of("/\\ ") != std::string::npos || s->name == "." || s->name == "..") {
+    throw ScenarioError(file + ": name: expected a plain name (no spaces or slashes), got '" +
+                        s->name + "'");
+  }
+  // files: defaults from the source tree, the rest relative to the scenario
+  s->robot.model =
+      s->robot.model.empty() ? DefaultSceneModelPath() : ResolvePath(file, s->robot.model);
+  s->robot.urdf = s->robot.urdf.empty() ? DefaultUrdfPath() : ResolvePath(file, s->robot.urdf);
+  RequireFile(file, "robot.model", s->robot.model);
+  RequireFile(file, "robot.urdf", s->robot.urdf);
+  if (s->master.source == "recorded") {
+    if (s->master.recorded_file.empty()) {
+      throw ScenarioError(file +
+                          ": master.recorded.file: expected the trace file for source: "
+                          "recorded");
+    }
+    s->master.recorded_file = ResolvePath(file, s->master.recorded_file);
+    RequireFile(file, "master.recorded.file", s->master.recorded_file);
+  }
+  if (s->mapping.rotation != "matrix")
+    s->mapping.params.R_BD = *RotationPreset(s->mapping.rotation);
+  Check(file, "mapping", s->mapping.params.Validate());
+  Check(file, "filter", s->filter.params.Validate());
+  Check(file, "master.synthetic", s->master.synthetic.Validate());
+  Check(file, "master.operator", s->master.operator_hand.Validate());
+  Check(file, "command", s->command.profile.Validate());
+  // the coupling renders through the mapping's rotation and force scale
+  s->haptics.coupling.R_BD = s->mapping.params.R_BD;
+  s->haptics.coupling.force_scale = s->mapping.params.force_scale;
+  Check(file, "haptics", s->haptics.coupling.Validate());
+  s->haptics.passivity.max_force_n = s->haptics.coupling.max_force_n;
+  Check(file, "haptics.passivity", s->haptics.passivity.Validate());
+  if (s->duration_s * r.haptic_hz > 1e8) {
+    throw ScenarioError(file + ": duration_s: too many ticks (duration_s × haptic_hz > 1e8)");
+  }
+}
+
+// expect: {metric: {min: x, max: y}, ...}
+void ReadExpectations(const YAML::Node& root, const std::string& file,
+                      const std::vector<std::string>& overridden, Scenario* s) {
+  const YAML::Node& map = root;
+  if (!map.IsMap() || !map["expect"]) return;
+  const YAML::Node expect = map["expect"];
+  YamlReader outer(expect, file, "expect", overridden);  // checks it is a map
+  for (const auto& item : expect) {
+    Expectation e;
+    e.metric = item.first.as<std::string>();
+    YamlReader bounds(item.second, file, "expect." + e.metric, overridden);
+    const auto& known = KnownMetrics();
+    if (std::find(known.begin(), known.end(), e.metric) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      outer.Fail(e.metric.c_str(), "unknown summary figure (expected one of: " + list + ")");
+    }
+    bounds.Number("min", &e.min);
+    bounds.Number("max", &e.max);
+    bounds.RejectUnknownKeys();
+    if (e.min > e.max) outer.Fail(e.metric.c_str(), "min is above max");
+    s->expect.push_back(e);
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& KnownMetrics() {
+  static const std::vector<std::string> metrics = {
+      "real_time_factor",
+      "tracking.rmse_m",
+      "tracking.max_m",
+      "tracking.rmse_after_1s_m",
+      "contact.first_contact_s",
+      "contact.max_force_n",
+      "contact.ticks",
+      "feedback.max_force_n",
+      "feedback.free_space_rms_n",
+      "feedback.raw_free_space_rms_n",
+      "feedback.contact_mean_n",
+      "feedback.saturated_ticks",
+      "feedback.rise_after_contact_s",
+      "feedback.final_n",
+      "filter.raw_jitter_m",
+      "filter.filtered_jitter_m",
+      "filter.lag_s",
+      "timing.tick_us_p50",
+      "timing.tick_us_p99",
+  };
+  return metrics;
+}
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in || std::filesystem::is_directory(path)) {
+    throw ScenarioError(path + ": cannot open the scenario file");
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  YAML::Node root = ParseYaml(text.str(), path);
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  std::vector<std::string> overridden;
+  for (const std::string& o : overrides) overridden.push_back(ApplyOverride(o, &root));
+
+  Scenario scenario;
+  scenario.source_path = path;
+  YamlReader reader(root, path, "", overridden);
+  VisitFields(reader, &scenario);
+  reader.Skip("expect");  // read below: its keys are metric names
+  reader.RejectUnknownKeys();
+  ReadExpectations(root, path, overridden, &scenario);
+  CheckScenario(path, &scenario);
+  return scenario;
+}
+
+std::string ResolvedYaml(const Scenario& scenario) {
+  Scenario s = scenario;  // the visitors take non-const pointers
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  YamlWriter writer(&out);
+  VisitFields(writer, &s);
+  out << YAML::Key << "expect" << YAML::Value << YAML::BeginMap;
+  for (Expectation& e : s.expect) {
+    writer.Section(e.metric.c_str(), [&](YamlWriter& w) {
+      w.Number("min", &e.min);
+      w.Number("max", &e.max);
+    });
+  }
+  out << YAML::EndMap << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace teleop::app
