@@ -3,7 +3,9 @@ add_library(teleop_app STATIC
   cli/cli.cc
   cli/filter_command.cc
   io/time_series_csv.cc
+  sources/faulty_link.cc
   sources/recorded_trace.cc
+  sources/simulated_stylus.cc
   cli/fk_command.cc
   model/source_tree.cc
   model/urdf_chain_loader.cc

@@ -49,6 +49,7 @@ add_executable(app_tests
   app/report_test.cc
   app/scenario_loader_test.cc
   app/scene_test.cc
+  app/stylus_sources_test.cc
   app/urdf_chain_loader_test.cc
   app/yaml_fields_test.cc
 )
