@@ -93,10 +93,18 @@ Status VirtualCoupling::Compute(const CouplingInput& input, CouplingOutput* out)
     v_D /= scale;
   }
 
+  // the damping belongs to the coupling: it engages with the spring, from 0 at the deadband edge
+  // to full one more deadband width out, so free motion inside the deadband feels nothing and the
+  // force stays continuous
+  const double engagement =
+      params_.deadband_m > 0.0
+          ? std::clamp((out->error_m - params_.deadband_m) / params_.deadband_m, 0.0, 1.0)
+          : 1.0;
+
   // spring on the error (robot units, scaled to the device) and damping on the stylus (device)
   Eigen::Vector3d f_D = params_.R_BD.transpose() * e_db_B *
                             (params_.stiffness_n_per_m * error_scale / params_.force_scale) -
-                        params_.damping_ns_per_m * v_D;
+                        (engagement * params_.damping_ns_per_m) * v_D;
   bool saturated = false;
   if (scale > 1.0) {
     const double n = f_D.norm();

@@ -4,7 +4,8 @@
 ///
 ///   e     = p_actual_B − p_ref_B                                   robot base frame B [m]
 ///   e_db  = 0 if |e| ≤ δ, else (|e| − δ)·e/|e|                     continuous radial deadband
-///   f_D   = R_BDᵀ·(K·e_db) / force_scale − B·v_stylus_D            device frame D [N]
+///   f_D   = R_BDᵀ·(K·e_db) / force_scale − c·B·v_stylus_D          device frame D [N]
+///   c     = clamp((|e| − δ)/δ, 0, 1)                               damping engagement
 ///   f_D  ← f_D·min(1, max_force_n/|f_D|)                           norm saturation, direction kept
 ///   f_D  ← ramp·f_D,  ramp = clamp((t_s − t_engage_s)/ramp_time_s, 0, 1)
 ///
@@ -16,6 +17,11 @@
 /// (+X_B) and the slave is blocked, the reference runs ahead, e points along −X_B and the stylus is
 /// pushed back toward the user (+Z_D). An error along +X_B pushes along −Z_D, +Y_B along −X_D, +Z_B
 /// along +Y_D.
+///
+/// The damping is part of the coupling, not a drag on free motion: it engages with the spring,
+/// from nothing at the deadband edge to full strength one deadband width further out (c = 1
+/// everywhere when δ = 0), so the stylus moves force-free inside the deadband and the force is
+/// continuous.
 ///
 /// Units: the spring works in robot units (K in robot N per robot m) and force_scale (robot N per
 /// device N) brings it to the device. The damping is device-side: B is the damping felt at the

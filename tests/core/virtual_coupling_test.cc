@@ -174,12 +174,23 @@ TEST(VirtualCouplingTest, DampingOpposesTheStylusVelocity) {
   VirtualCouplingParams params = SpringOnly();
   params.damping_ns_per_m = 2.0;
   VirtualCoupling coupling(params);
-  CouplingInput input = ErrorOf(Eigen::Vector3d::Zero());
+  // fully engaged one deadband width past the edge (|e| = 2δ = 8 mm): f_D = −2·v, plus the
+  // spring 200·0.004 N along R_BDᵀ·(0, −1, 0)/1 = (1, 0, 0)·0.8
+  CouplingInput input = ErrorOf(Eigen::Vector3d(0, -0.008, 0));
   input.v_stylus_D = Eigen::Vector3d(0.1, -0.2, 0.05);
   CouplingOutput out;
   ASSERT_TRUE(coupling.Compute(input, &out).ok());
-  EXPECT_LT((out.f_D - Eigen::Vector3d(-0.2, 0.4, -0.1)).cwiseAbs().maxCoeff(), 1e-16);
-  EXPECT_LT(out.f_D.dot(input.v_stylus_D), 0.0);  // dissipative
+  EXPECT_LT((out.f_D - Eigen::Vector3d(0.8 - 0.2, 0.4, -0.1)).cwiseAbs().maxCoeff(), 1e-15);
+  // half engaged half way (|e| = 1.5δ): spring 0.4 N, damping −1·v
+  input = ErrorOf(Eigen::Vector3d(0, -0.006, 0));
+  input.v_stylus_D = Eigen::Vector3d(0.1, -0.2, 0.05);
+  ASSERT_TRUE(coupling.Compute(input, &out).ok());
+  EXPECT_LT((out.f_D - Eigen::Vector3d(0.4 - 0.1, 0.2, -0.05)).cwiseAbs().maxCoeff(), 1e-15);
+  // inside the deadband free motion is force-free: no spring, no damping
+  input = ErrorOf(Eigen::Vector3d(0, 0.003, 0));
+  input.v_stylus_D = Eigen::Vector3d(0.1, -0.2, 0.05);
+  ASSERT_TRUE(coupling.Compute(input, &out).ok());
+  EXPECT_EQ(out.f_D, Eigen::Vector3d::Zero());
   // with a spring: the two add, f_D = (0,0,−2) − 2·v
   input = ErrorOf(Eigen::Vector3d(0.014, 0, 0));
   input.v_stylus_D = Eigen::Vector3d(0.1, -0.2, 0.05);
@@ -416,6 +427,7 @@ TEST(VirtualCouplingTest, HugeErrorsSaturateAlongTheErrorDirection) {
   params.damping_ns_per_m = 2.0;
   VirtualCoupling damped(params);
   CouplingInput input;
+  input.p_actual_B = Eigen::Vector3d(0.02, 0, 0);  // engaged: |e| > 2δ
   input.v_stylus_D = Eigen::Vector3d(1e307, -1e307, 0);
   ASSERT_EQ(damped.Compute(input, &out).code, StatusCode::kLimited);
   EXPECT_LT((out.f_D - Eigen::Vector3d(-3.3, 3.3, 0) / std::sqrt(2.0)).cwiseAbs().maxCoeff(),
