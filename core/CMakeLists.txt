@@ -1,5 +1,8 @@
 # teleop_core: C++17 and Eigen only. No MuJoCo, GL, YAML, files, clocks or device SDKs.
 add_library(teleop_core STATIC
+  ik/damped_least_squares.cc
+  ik/resolved_rate_ik.cc
+  ik/rotation_log.cc
   kinematics/serial_chain.cc
   kinematics/touch_kinematics.cc
 )

@@ -19,6 +19,9 @@ target_link_libraries(teleop_kdl_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdo
 
 # core: pure unit tests, no MuJoCo
 add_executable(core_tests
+  core/damped_least_squares_test.cc
+  core/resolved_rate_ik_test.cc
+  core/rotation_log_test.cc
   core/serial_chain_test.cc
   core/touch_kinematics_test.cc
 )
