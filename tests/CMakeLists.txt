@@ -34,6 +34,7 @@ add_executable(app_tests
   app/cli_test.cc
   app/kdl_agreement_test.cc
   app/model_agreement_test.cc
+  app/resolved_rate_ik_kdl_test.cc
   app/scene_test.cc
   app/urdf_chain_loader_test.cc
 )

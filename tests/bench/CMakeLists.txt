@@ -1,7 +1,12 @@
 # Google Benchmark programs: built with the tests, run by hand (they measure, they do not assert).
 #   build/tests/bench/kinematics_bench
+#   build/tests/bench/ik_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 find_package(benchmark REQUIRED)
 
 add_executable(kinematics_bench kinematics_bench.cc)
 target_link_libraries(kinematics_bench PRIVATE teleop_app teleop_kdl_support benchmark::benchmark
+  teleop_warnings)
+
+add_executable(ik_bench ik_bench.cc)
+target_link_libraries(ik_bench PRIVATE teleop_app teleop_kdl_support benchmark::benchmark
   teleop_warnings)
