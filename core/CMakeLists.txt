@@ -9,6 +9,9 @@ add_library(teleop_core STATIC
   haptics/haptic_device_spec.cc
   haptics/passivity_observer.cc
   haptics/virtual_coupling.cc
+  ik/damped_least_squares.cc
+  ik/resolved_rate_ik.cc
+  ik/rotation_log.cc
   kinematics/serial_chain.cc
   kinematics/touch_kinematics.cc
   mapping/frame_mapping.cc

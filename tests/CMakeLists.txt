@@ -25,6 +25,9 @@ add_executable(core_tests
   core/one_euro_filter_test.cc
   core/haptic_device_spec_test.cc
   core/passivity_observer_test.cc
+  core/damped_least_squares_test.cc
+  core/resolved_rate_ik_test.cc
+  core/rotation_log_test.cc
   core/serial_chain_test.cc
   core/synthetic_trace_test.cc
   core/command_stream_test.cc
@@ -48,6 +51,7 @@ add_executable(app_tests
   app/recorded_trace_test.cc
   app/report_test.cc
   app/scenario_loader_test.cc
+  app/resolved_rate_ik_kdl_test.cc
   app/scene_test.cc
   app/stylus_sources_test.cc
   app/urdf_chain_loader_test.cc
