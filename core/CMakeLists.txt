@@ -15,6 +15,7 @@ add_library(teleop_core STATIC
   kinematics/serial_chain.cc
   kinematics/touch_kinematics.cc
   mapping/frame_mapping.cc
+  pipeline.cc
 )
 target_include_directories(teleop_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teleop_core PUBLIC Eigen3::Eigen PRIVATE teleop_warnings)

@@ -25,6 +25,10 @@ struct StylusSample {
   Eigen::Matrix3d R_DS{Eigen::Matrix3d::Identity()};   ///< stylus orientation
   Eigen::Vector3d theta_rad{Eigen::Vector3d::Zero()};  ///< actuated joint angles, if known
   bool has_joint_angles{false};
+  /// Stylus velocity [m/s] when the source knows it exactly (a synthetic trace); the pipeline then
+  /// uses it instead of differentiating the position.
+  Eigen::Vector3d v_DS{Eigen::Vector3d::Zero()};
+  bool has_velocity{false};
   bool clutch{false};   ///< button 1 held: indexing clutch (the target stays put)
   bool button2{false};  ///< button 2, passed through
   bool valid{false};    ///< false when the source had no sample (device lost, trace ended)

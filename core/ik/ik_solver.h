@@ -25,6 +25,11 @@ struct IkProblem {
   Vector6d V_BE_feedforward{Vector6d::Zero()};
   /// Track the position of E only: the rotation of X_BE_target and ω of ν* are ignored.
   bool position_only{false};
+  /// Take the error e on X_BE_measured (the arm's measured end effector) instead of FK(q). The
+  /// step still starts from q, so integrating q this way closes the loop on the real arm and
+  /// removes its sag and lag (integral action); with the default the IK converges on its model.
+  bool error_from_measured{false};
+  Eigen::Isometry3d X_BE_measured{Eigen::Isometry3d::Identity()};
 };
 
 class IkSolver {

@@ -109,8 +109,9 @@ Status ResolvedRateIk::Solve(const IkProblem& problem, JointVector* q_goal) noex
       std::isfinite(problem.dt_s) && X_target.translation().allFinite() &&
       nu_ff.head<3>().allFinite() &&
       (position_only || (X_target.linear().allFinite() && nu_ff.tail<3>().allFinite()));
-  if (!finite) {
-    return {StatusCode::kNonFiniteInput, "dt_s, X_BE_target or V_BE_feedforward is not finite"};
+  if (!finite || (problem.error_from_measured && !problem.X_BE_measured.matrix().allFinite())) {
+    return {StatusCode::kNonFiniteInput,
+            "dt_s, X_BE_target, V_BE_feedforward or X_BE_measured is not finite"};
   }
   if (!(problem.dt_s > 0.0)) return {StatusCode::kFailed, "dt_s must be positive"};
   const double dt = problem.dt_s;
@@ -118,6 +119,8 @@ Status ResolvedRateIk::Solve(const IkProblem& problem, JointVector* q_goal) noex
   Eigen::Isometry3d X_BE;
   Jacobian6d J;
   chain_.ForwardAndJacobian(q, &X_BE, &J);
+  // the error is taken on the model, or on the measured arm (closing the loop through q)
+  if (problem.error_from_measured) X_BE = problem.X_BE_measured;
 
   // ν = ν* + K·e, all in B
   Vector6d nu = Vector6d::Zero();

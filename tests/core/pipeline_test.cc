@@ -1,0 +1,157 @@
+#include "core/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "tests/support/allocation_counter.h"
+#include "tests/support/vx300s_reference.h"
+
+namespace teleop {
+namespace {
+
+const JointVector kStart = (JointVector() << 0, -0.543559, 0.935556, 0, -0.391997, 0).finished();
+
+RobotState StateAt(const SerialChain& chain, double t_s, const JointVector& q) {
+  RobotState s;
+  s.t_s = t_s;
+  s.q = q;
+  s.X_BE = chain.Forward(q);
+  s.valid = true;
+  return s;
+}
+
+StylusSample SampleAt(double t_s, const Eigen::Vector3d& p_DS) {
+  StylusSample s;
+  s.t_s = t_s;
+  s.p_DS = p_DS;
+  s.valid = true;
+  return s;
+}
+
+class PipelineTest : public ::testing::Test {
+ protected:
+  PipelineTest() : chain_(testing::Vx300sReferenceChain()) {
+    config_.servo_damping_n_m_s_per_rad = JointVector::Constant(3.0);
+  }
+  SerialChain chain_;
+  PipelineConfig config_;
+};
+
+TEST_F(PipelineTest, AnArmThatFollowsItsServoModelFeelsNothing) {
+  // the arm is exactly where the expected reference says: zero error, zero force
+  TeleopPipeline pipeline(config_, chain_);
+  pipeline.Reset(0.0, StateAt(chain_, 0.0, kStart));
+  PipelineOutput out;
+  RobotState robot = StateAt(chain_, 0.0, kStart);
+  double max_force = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    const double t = 1e-3 * k;
+    pipeline.Step(t, SampleAt(t, {0.02 * std::sin(t), 0.01 * t, 0}), robot, &out);
+    robot = StateAt(chain_, t, out.q_expected);
+    max_force = std::max(max_force, out.f_D.norm());
+  }
+  EXPECT_LT(max_force, 1e-9);
+  // and the target moved: the arm went with it
+  EXPECT_GT((out.X_BE_target.translation() - chain_.Forward(kStart).translation()).norm(), 0.03);
+}
+
+TEST_F(PipelineTest, ABlockedArmPushesTheStylusBack) {
+  TeleopPipeline pipeline(config_, chain_);
+  const RobotState blocked = StateAt(chain_, 0.0, kStart);
+  pipeline.Reset(0.0, blocked);
+  PipelineOutput out;
+  // the operator pushes forward: device −Z is robot +X
+  for (int k = 0; k < 2000; ++k) {
+    const double t = 1e-3 * k;
+    pipeline.Step(t, SampleAt(t, {0, 0, -0.01 * t}), blocked, &out);
+  }
+  EXPECT_GT(out.f_D.z(), 1.0);  // toward the operator
+  EXPECT_LE(out.f_D.norm(), config_.coupling.max_force_n);
+  EXPECT_GT(out.f_D_raw.z(), 1.0);  // the raw law agrees here
+}
+
+TEST_F(PipelineTest, StaleInputHoldsTheArmAndZeroesTheForce) {
+  TeleopPipeline pipeline(config_, chain_);
+  const RobotState blocked = StateAt(chain_, 0.0, kStart);
+  pipeline.Reset(0.0, blocked);
+  PipelineOutput out;
+  for (int k = 0; k < 1000; ++k) {
+    pipeline.Step(1e-3 * k, SampleAt(1e-3 * k, {0, 0, -0.01 * k * 1e-3}), blocked, &out);
+  }
+  // the stylus stops answering: its last sample grows old (stale after 50 ms)
+  const StylusSample last = SampleAt(0.999, {0, 0, -0.00999});
+  for (int k = 1000; k < 1050; ++k) pipeline.Step(1e-3 * k, last, blocked, &out);
+  EXPECT_TRUE(out.fresh);
+  for (int k = 1050; k < 1100; ++k) pipeline.Step(1e-3 * k, last, blocked, &out);
+  const JointVector q_ik = out.q_ik;
+  for (int k = 1100; k < 1500; ++k) pipeline.Step(1e-3 * k, last, blocked, &out);
+  EXPECT_FALSE(out.fresh);
+  EXPECT_EQ(out.f_D, Eigen::Vector3d::Zero());
+  EXPECT_EQ(out.q_ik, q_ik);  // the IK stopped: the arm holds
+  EXPECT_EQ(out.coupling_status.code, StatusCode::kStaleInput);
+  // an invalid robot state is stale too
+  RobotState lost = blocked;
+  lost.valid = false;
+  pipeline.Step(1.5, SampleAt(1.5, {0, 0, -0.015}), lost, &out);
+  EXPECT_EQ(out.f_D, Eigen::Vector3d::Zero());
+}
+
+TEST_F(PipelineTest, StepDoesNotAllocate) {
+  TeleopPipeline pipeline(config_, chain_);
+  RobotState robot = StateAt(chain_, 0.0, kStart);
+  pipeline.Reset(0.0, robot);
+  PipelineOutput out;
+  testing::AllocationCounter counter;
+  for (int k = 0; k < 1000; ++k) {
+    const double t = 1e-3 * k;
+    pipeline.Step(t, SampleAt(t, {0.01 * std::sin(3 * t), 0, 0}), robot, &out);
+    robot = StateAt(chain_, t, out.q_expected);
+  }
+  EXPECT_EQ(counter.count(), 0u);
+}
+
+TEST_F(PipelineTest, PropertyNothingNonFiniteOrOutOfLimitsEverLeaves) {
+  config_.passivity_enabled = true;
+  TeleopPipeline pipeline(config_, chain_);
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> pick(0, 19);
+  RobotState robot = StateAt(chain_, 0.0, kStart);
+  pipeline.Reset(0.0, robot);
+  PipelineOutput out;
+  for (int k = 0; k < 1000; ++k) {
+    const double t = 1e-3 * k;
+    StylusSample s = SampleAt(t, {0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng)});
+    s.clutch = pick(rng) == 0;
+    const int fault = pick(rng);
+    if (fault == 1) s.p_DS[k % 3] = NAN;
+    if (fault == 2) s.p_DS[k % 3] = INFINITY;
+    if (fault == 3) s.t_s = NAN;
+    if (fault == 4) s.valid = false;
+    if (fault == 5) s.p_DS *= 1e6;  // far out of the workspace
+    robot = StateAt(chain_, t, out.q_expected.allFinite() && k > 0 ? out.q_expected : kStart);
+    if (fault == 6) robot.q[k % 6] = NAN;
+    if (fault == 7) robot.X_BE.translation().x() = INFINITY;
+    pipeline.Step(t, s, robot, &out);
+    ASSERT_TRUE(out.f_D.allFinite());
+    ASSERT_LE(out.f_D.norm(), config_.coupling.max_force_n + 1e-12);
+    ASSERT_TRUE(out.command.q_goal.allFinite());
+    ASSERT_TRUE(chain_.WithinLimits(out.command.q_goal)) << out.command.q_goal.transpose();
+    ASSERT_TRUE(out.q_ik.allFinite());
+    ASSERT_TRUE(out.X_BE_target.matrix().allFinite());
+  }
+}
+
+TEST_F(PipelineTest, ValidateNamesTheStage) {
+  PipelineConfig bad = config_;
+  bad.filter.axis.min_cutoff_hz = 0;
+  EXPECT_EQ(bad.Validate().rfind("filter:", 0), 0u);
+  bad = config_;
+  bad.servo_stiffness_n_m_per_rad[2] = 0;
+  EXPECT_NE(bad.Validate().find("stiffness"), std::string::npos);
+  EXPECT_THROW(TeleopPipeline(bad, chain_), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace teleop
