@@ -2,6 +2,7 @@
 add_library(teleop_app STATIC
   cli/cli.cc
   cli/filter_command.cc
+  cli/run_command.cc
   io/time_series_csv.cc
   sources/faulty_link.cc
   sources/recorded_trace.cc
@@ -12,6 +13,10 @@ add_library(teleop_app STATIC
   report/atomic_file.cc
   report/csv_log_writer.cc
   report/json_writer.cc
+  run/run_metrics.cc
+  run/run_rig.cc
+  run/scenario_runner.cc
+  run/tick_log.cc
   scenario/scenario_loader.cc
   scenario/yaml_fields.cc
   sim/mujoco_handles.cc

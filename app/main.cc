@@ -1,4 +1,6 @@
 // teleop: the command-line entry point. Parsing and dispatch live in app/cli.
+#include <unistd.h>
+
 #include <iostream>
 
 #include "app/cli/cli.h"
@@ -6,5 +8,5 @@
 
 int main(int argc, char** argv) {
   teleop::app::RouteMujocoMessagesToStderr();
-  return teleop::app::RunCli(argc, argv, std::cout, std::cerr);
+  return teleop::app::RunCli(argc, argv, std::cout, std::cerr, isatty(STDOUT_FILENO) == 1);
 }

@@ -28,6 +28,7 @@ add_executable(core_tests
   core/damped_least_squares_test.cc
   core/resolved_rate_ik_test.cc
   core/rotation_log_test.cc
+  core/pipeline_test.cc
   core/serial_chain_test.cc
   core/synthetic_trace_test.cc
   core/command_stream_test.cc
@@ -61,5 +62,13 @@ target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(app_tests PRIVATE teleop_app teleop_test_support teleop_kdl_support
   GTest::gtest_main teleop_warnings)
 gtest_discover_tests(app_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+
+# integration: the shipped scenarios run headless, judged on summary and log
+add_executable(integration_tests
+  integration/scenario_regression_test.cc
+)
+target_link_libraries(integration_tests PRIVATE teleop_app teleop_test_support GTest::gtest_main
+  teleop_warnings)
+gtest_discover_tests(integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
 
 add_subdirectory(bench)

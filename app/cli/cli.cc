@@ -4,10 +4,12 @@
 
 #include "app/cli/filter_command.h"
 #include "app/cli/fk_command.h"
+#include "app/cli/run_command.h"
 
 namespace teleop::app {
 
-int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& err,
+           bool out_is_terminal) {
   CLI::App app(
       "Bilateral haptic teleoperation testbed: a Geomagic Touch stylus drives a ViperX 300s arm.\n"
       "Exit codes: 0 ok, 1 an expectation failed, 2 bad input or usage, 3 device or I/O failure.",
@@ -18,6 +20,10 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   CLI::App* fk = AddFkCommand(&app, &fk_options);
   FilterOptions filter_options;
   CLI::App* filter = AddFilterCommand(&app, &filter_options);
+  RunCommandOptions run_options;
+  CLI::App* run = AddRunCommand(&app, &run_options);
+  RunCommandOptions validate_options;
+  CLI::App* validate = AddValidateCommand(&app, &validate_options);
 
   try {
     app.parse(argc, argv);
@@ -39,6 +45,8 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
 
   if (*fk) return RunFk(fk_options, out, err);
   if (*filter) return RunFilter(filter_options, out, err);
+  if (*run) return RunRun(run_options, out_is_terminal, out, err);
+  if (*validate) return RunValidate(validate_options, out, err);
   return kExitBadInput;  // unreachable: require_subcommand(1)
 }
 

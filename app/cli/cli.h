@@ -14,7 +14,9 @@ enum ExitCode : int {
   kExitDeviceError = 3,        ///< device or I/O failure
 };
 
-/// Runs `teleop` with argv[0..argc). Writes results to `out`, diagnostics to `err`.
-int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& err);
+/// Runs `teleop` with argv[0..argc). Writes results to `out`, diagnostics to `err`; a progress
+/// line is drawn on `out` only if `out_is_terminal`.
+int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& err,
+           bool out_is_terminal = false);
 
 }  // namespace teleop::app

@@ -54,6 +54,20 @@ struct FilterConfig {
   OneEuroParams3 params;
 };
 
+struct IkConfig {
+  std::string solver{"rrmc"};     ///< rrmc (seiko later)
+  std::string feedback{"model"};  ///< model | measured (close the loop on the measured EE)
+  bool position_only{false};
+  double k_t_per_s{4.0};
+  double k_r_per_s{4.0};
+  double damping{0.02};
+  double sigma_threshold{0.05};
+  double max_linear_m_per_s{1.0};
+  double max_angular_rad_per_s{3.0};
+  bool gravity_compensation{true};    ///< add K⁻¹·g(q) to the servo goals
+  bool velocity_compensation{false};  ///< add K⁻¹·D·q̇ too (servo damping lag)
+};
+
 struct CommandConfig {
   TimeProfileParams profile;
   double stale_after_s{0.1};
@@ -80,9 +94,16 @@ struct Expectation {
   double max{1e300};
 };
 
+/// A re-run of the scenario with some values changed, reported next to the main run.
+struct Variant {
+  std::string name;
+  std::vector<std::string> set;  ///< "dotted.key=value" overrides
+};
+
 struct Scenario {
   std::string name;
-  std::string source_path;  ///< the file it was loaded from
+  std::string source_path;             ///< the file it was loaded from
+  std::vector<std::string> overrides;  ///< the --set assignments applied on top
   double duration_s{8.0};
   unsigned seed{7};
   RatesConfig rates;
@@ -90,10 +111,12 @@ struct Scenario {
   MasterConfig master;
   MappingConfig mapping;
   FilterConfig filter;
+  IkConfig ik;
   CommandConfig command;
   HapticsConfig haptics;
   FaultsConfig faults;
   std::vector<Expectation> expect;
+  std::vector<Variant> variants;
 };
 
 }  // namespace teleop::app

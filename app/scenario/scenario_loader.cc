@@ -114,6 +114,21 @@ void VisitFields(V& v, MappingConfig* p) {
 }
 
 template <class V>
+void VisitFields(V& v, IkConfig* p) {
+  v.Choice("solver", &p->solver, {"rrmc"});
+  v.Choice("feedback", &p->feedback, {"model", "measured"});
+  v.Bool("position_only", &p->position_only);
+  v.Number("k_t_per_s", &p->k_t_per_s, Range::Closed(0, 1000));
+  v.Number("k_r_per_s", &p->k_r_per_s, Range::Closed(0, 1000));
+  v.Number("damping", &p->damping, {0, 10, true, false});
+  v.Number("sigma_threshold", &p->sigma_threshold, {0, 10, true, false});
+  v.Number("max_linear_m_per_s", &p->max_linear_m_per_s, {0, 100, true, false});
+  v.Number("max_angular_rad_per_s", &p->max_angular_rad_per_s, {0, 1000, true, false});
+  v.Bool("gravity_compensation", &p->gravity_compensation);
+  v.Bool("velocity_compensation", &p->velocity_compensation);
+}
+
+template <class V>
 void VisitFields(V& v, CommandConfig* p) {
   v.Number("moving_time_s", &p->profile.moving_time_s,
            Range::Closed(0, TimeProfileParams::kMaxTime_s));
@@ -156,6 +171,7 @@ void VisitFields(V& v, Scenario* s) {
   v.Section("master", [&](V& x) { VisitFields(x, &s->master); });
   v.Section("mapping", [&](V& x) { VisitFields(x, &s->mapping); });
   v.Section("filter", [&](V& x) { VisitFields(x, &s->filter); });
+  v.Section("ik", [&](V& x) { VisitFields(x, &s->ik); });
   v.Section("command", [&](V& x) { VisitFields(x, &s->command); });
   v.Section("haptics", [&](V& x) { VisitFields(x, &s->haptics); });
   v.Section("faults", [&](V& x) { VisitFields(x, &s->faults); });
@@ -255,6 +271,30 @@ void ReadExpectations(const YAML::Node& root, const std::string& file,
   }
 }
 
+// variants: [{name: n, set: ["key=value", ...]}, ...]
+void ReadVariants(const YAML::Node& root, const std::string& file, Scenario* s) {
+  const YAML::Node& map = root;
+  if (!map.IsMap() || !map["variants"]) return;
+  const YAML::Node list = map["variants"];
+  YamlReader top(map, file, "");
+  if (!list.IsSequence()) top.Fail("variants", "expected a list of {name, set}");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string prefix = "variants[" + std::to_string(i) + "]";
+    YamlReader entry(list[i], file, prefix);
+    Variant v;
+    entry.String("name", &v.name);
+    if (v.name.empty() || v.name.find_first_of("./ ") != std::string::npos) {
+      entry.Fail("name", "expected a plain name (no dots, slashes or spaces)");
+    }
+    const YAML::Node& e = list[i];
+    if (!e["set"] || !e["set"].IsSequence()) entry.Fail("set", "expected a list of key=value");
+    for (const auto& item : e["set"]) v.set.push_back(item.as<std::string>());
+    entry.Skip("set");
+    entry.RejectUnknownKeys();
+    s->variants.push_back(v);
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& KnownMetrics() {
@@ -296,11 +336,29 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 
   Scenario scenario;
   scenario.source_path = path;
+  scenario.overrides = overrides;
   YamlReader reader(root, path, "", overridden);
   VisitFields(reader, &scenario);
-  reader.Skip("expect");  // read below: its keys are metric names
+  reader.Skip("expect");    // read below: its keys are metric names
+  reader.Skip("variants");  // read below: a list
   reader.RejectUnknownKeys();
   ReadExpectations(root, path, overridden, &scenario);
+  ReadVariants(root, path, &scenario);
+  // each variant must itself load: check its overrides now, before anything runs
+  for (const Variant& v : scenario.variants) {
+    std::vector<std::string> all = overrides;
+    all.insert(all.end(), v.set.begin(), v.set.end());
+    YAML::Node copy = ParseYaml(text.str(), path);
+    if (!copy.IsDefined() || copy.IsNull()) copy = YAML::Node(YAML::NodeType::Map);
+    std::vector<std::string> keys;
+    for (const std::string& o : all) keys.push_back(ApplyOverride(o, &copy));
+    Scenario check;
+    YamlReader variant_reader(copy, path, "", keys);
+    VisitFields(variant_reader, &check);
+    variant_reader.Skip("expect");
+    variant_reader.Skip("variants");
+    variant_reader.RejectUnknownKeys();
+  }
   CheckScenario(path, &scenario);
   return scenario;
 }
@@ -318,7 +376,15 @@ std::string ResolvedYaml(const Scenario& scenario) {
       w.Number("max", &e.max);
     });
   }
-  out << YAML::EndMap << YAML::EndMap;
+  out << YAML::EndMap;
+  out << YAML::Key << "variants" << YAML::Value << YAML::BeginSeq;
+  for (const Variant& v : s.variants) {
+    out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << v.name << YAML::Key << "set"
+        << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const std::string& o : v.set) out << YAML::DoubleQuoted << o;
+    out << YAML::EndSeq << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
 

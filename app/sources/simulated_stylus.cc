@@ -53,6 +53,11 @@ bool SimulatedStylus::Read(double t_s, StylusSample* out) noexcept {
 
   sample.t_s = t_s;
   sample.valid = true;
+  // a synthetic intention has an exact velocity; the hand's own velocity replaces it
+  if (trace_) {
+    sample.v_DS = hand_ ? hand_->velocity_D() : v_intended;
+    sample.has_velocity = true;
+  }
   *out = sample;
   return true;
 }

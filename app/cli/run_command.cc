@@ -1,0 +1,106 @@
+#include "app/cli/run_command.h"
+
+#include <cstdio>
+
+#include "app/cli/cli.h"
+#include "app/model/urdf_chain_loader.h"
+#include "app/report/atomic_file.h"
+#include "app/run/run_rig.h"
+#include "app/run/scenario_runner.h"
+#include "app/scenario/scenario_loader.h"
+#include "app/sim/mujoco_handles.h"
+#include "app/sources/recorded_trace.h"
+
+namespace teleop::app {
+namespace {
+
+void AddScenarioOptions(CLI::App* command, RunCommandOptions* options) {
+  command->add_option("scenario", options->scenario_path, "scenario YAML file")->required();
+  command->add_option("--set", options->set,
+                      "override a scenario value, e.g. --set haptics.stiffness_n_per_m=400 "
+                      "(repeatable)");
+}
+
+std::vector<std::string> Overrides(const RunCommandOptions& options) {
+  std::vector<std::string> overrides = options.set;
+  if (!options.backend.empty()) overrides.push_back("robot.backend=" + options.backend);
+  return overrides;
+}
+
+std::string Format(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g", value);
+  return text;
+}
+
+}  // namespace
+
+CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
+  CLI::App* run = root->add_subcommand(
+      "run",
+      "Run a scenario headless; writes log.csv, summary.json and scenario.resolved.yaml "
+      "to renders/<name>/");
+  AddScenarioOptions(run, options);
+  run->add_option("--out", options->out_dir, "output directory (default renders/<name>)");
+  run->add_option("--backend", options->backend, "sim or hardware (overrides robot.backend)")
+      ->check(CLI::IsMember({"sim", "hardware"}));
+  run->add_flag("--quiet", options->quiet, "no progress line");
+  run->add_option("--record-trace", options->record_trace,
+                  "also write the stylus samples as a trace CSV (t, x, y, z, clutch, button2)");
+  return run;
+}
+
+CLI::App* AddValidateCommand(CLI::App* root, RunCommandOptions* options) {
+  CLI::App* validate = root->add_subcommand("validate", "Load and check a scenario, run nothing");
+  AddScenarioOptions(validate, options);
+  return validate;
+}
+
+int RunValidate(const RunCommandOptions& options, std::ostream& out, std::ostream& err) {
+  try {
+    const Scenario scenario = LoadScenario(options.scenario_path, Overrides(options));
+    out << options.scenario_path << ": ok (" << scenario.name << ", " << Format(scenario.duration_s)
+        << " s)\n";
+    return kExitOk;
+  } catch (const ScenarioError& e) {
+    err << "teleop validate: " << e.what() << "\n";
+  }
+  return kExitBadInput;
+}
+
+int RunRun(const RunCommandOptions& options, bool terminal, std::ostream& out, std::ostream& err) {
+  try {
+    const Scenario scenario = LoadScenario(options.scenario_path, Overrides(options));
+    RunOptions run;
+    run.out_dir = options.out_dir;
+    run.progress = terminal && !options.quiet ? &out : nullptr;
+    run.trace_path = options.record_trace;
+    const RunResult result = RunScenario(scenario, run);
+    out << scenario.name << ": " << Format(scenario.duration_s) << " s simulated at "
+        << Format(FigureValue(result.figures, "real_time_factor")) << "x real time -> "
+        << result.out_dir << "\n";
+    for (const ExpectationResult& e : result.expectations) {
+      out << (e.ok ? "  ok    " : "  FAIL  ") << e.expectation.metric << " = " << Format(e.value)
+          << "  (min " << Format(e.expectation.min) << ", max " << Format(e.expectation.max)
+          << ")\n";
+    }
+    return result.all_expectations_met ? kExitOk : kExitExpectationFailed;
+  } catch (const ScenarioError& e) {
+    err << "teleop run: " << e.what() << "\n";
+  } catch (const TraceError& e) {
+    err << "teleop run: " << e.what() << "\n";
+  } catch (const ModelError& e) {
+    err << "teleop run: " << e.what() << "\n";
+  } catch (const MujocoLoadError& e) {
+    err << "teleop run: " << e.what() << "\n";
+  } catch (const DeviceError& e) {
+    err << "teleop run: " << e.what() << "\n";
+    return kExitDeviceError;
+  } catch (const OutputError& e) {
+    err << "teleop run: " << e.what() << "\n";
+    return kExitDeviceError;
+  }
+  return kExitBadInput;
+}
+
+}  // namespace teleop::app

@@ -1,0 +1,82 @@
+#include "app/run/run_rig.h"
+
+#include "app/sim/mujoco_robot.h"
+#include "app/sources/faulty_link.h"
+#include "app/sources/recorded_trace.h"
+#include "app/sources/simulated_stylus.h"
+
+namespace teleop::app {
+namespace {
+
+// K and D of each arm joint's servo, as the MJCF models it
+void ReadServoModel(const mjModel& m, const SerialChain& chain, RunRig* rig) {
+  for (int i = 0; i < kNumArmJoints; ++i) {
+    const int joint = RequireId(m, mjOBJ_JOINT, chain.joint(i).name, "joint");
+    int actuator = -1;
+    for (int a = 0; a < m.nu; ++a) {
+      if (m.actuator_trntype[a] == mjTRN_JOINT && m.actuator_trnid[2 * a] == joint) actuator = a;
+    }
+    if (actuator < 0) throw MujocoLoadError("no actuator on joint " + chain.joint(i).name);
+    rig->servo_stiffness_n_m_per_rad[i] = m.actuator_gainprm[mjNGAIN * actuator];
+    rig->servo_damping_n_m_s_per_rad[i] = m.dof_damping[m.jnt_dofadr[joint]];
+  }
+}
+
+}  // namespace
+
+RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
+  RunRig rig;
+
+  // the arm
+  if (scenario.robot.backend == "hardware") {
+    throw DeviceError("robot.backend: hardware: the Dynamixel bus backend (port " +
+                      scenario.robot.port + ") is not part of this build yet");
+  }
+  rig.world = std::make_unique<MujocoWorld>(scenario.robot.model);
+  MujocoRobotConfig config;
+  config.q_initial = scenario.robot.q_initial;
+  config.settle_s = scenario.robot.settle_s;
+  config.profile = scenario.command.profile;
+  auto robot = std::make_unique<MujocoRobot>(rig.world.get(), chain, config);
+  MujocoRobot* sim = robot.get();
+  rig.advance_to = [sim](double t_s) { sim->Advance(t_s); };
+  rig.robot = std::move(robot);
+  rig.robot->Configure();
+  rig.robot->Activate();
+  ReadServoModel(rig.world->model(), chain, &rig);
+
+  // the stylus: an intention, optionally moved by the operator hand under the rendered force
+  const MasterConfig& master = scenario.master;
+  if (master.source == "touch" || master.source == "udp") {
+    throw DeviceError("master.source: " + master.source +
+                      ": this device backend is not part of this build yet");
+  }
+  std::unique_ptr<SyntheticTrace> trace;
+  std::unique_ptr<StylusSource> recording;
+  if (master.source == "synthetic") {
+    trace = std::make_unique<SyntheticTrace>(master.synthetic);
+    rig.intention = std::make_unique<SyntheticTrace>(master.synthetic);
+  } else {
+    recording = std::make_unique<RecordedTrace>(master.recorded_file);
+  }
+  rig.device = std::make_unique<SimulatedStylus>(
+      std::move(trace), std::move(recording),
+      master.operator_enabled ? &master.operator_hand : nullptr, HapticDeviceSpec{});
+
+  // the link from the device, with its faults
+  FaultyLinkParams faults;
+  faults.latency_s = scenario.faults.latency_s;
+  faults.jitter_s = scenario.faults.jitter_s;
+  faults.drop_rate = scenario.faults.drop_rate;
+  faults.noise_m = scenario.faults.noise_m;
+  faults.seed = scenario.seed;
+  if (faults.transparent()) {
+    rig.stylus = rig.device.get();
+  } else {
+    rig.link = std::make_unique<FaultyLink>(rig.device.get(), faults, scenario.rates.haptic_hz);
+    rig.stylus = rig.link.get();
+  }
+  return rig;
+}
+
+}  // namespace teleop::app

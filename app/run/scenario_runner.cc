@@ -1,0 +1,223 @@
+#include "app/run/scenario_runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "app/model/source_tree.h"
+#include "app/model/urdf_chain_loader.h"
+#include "app/report/atomic_file.h"
+#include "app/report/csv_log_writer.h"
+#include "app/report/json_writer.h"
+#include "app/run/run_rig.h"
+#include "app/run/tick_log.h"
+#include "app/scenario/scenario_loader.h"
+
+namespace teleop::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kOutputs[] = {"log.csv", "summary.json", "scenario.resolved.yaml"};
+
+// the figures of one run, without writing anything but the log (when given)
+Figures Simulate(const Scenario& scenario, CsvLogWriter* log, CsvLogWriter* trace,
+                 std::ostream* progress) {
+  const SerialChain chain = LoadUrdfChain(scenario.robot.urdf);
+  RunRig rig = MakeRunRig(scenario, chain);
+  TeleopPipeline pipeline(MakePipelineConfig(scenario, rig.servo_stiffness_n_m_per_rad,
+                                             rig.servo_damping_n_m_s_per_rad),
+                          chain);
+  const TickLog tick_log(chain);
+  std::vector<double> row(tick_log.columns().size());
+
+  const double dt = 1.0 / scenario.rates.haptic_hz;
+  const long ticks = std::lround(scenario.duration_s * scenario.rates.haptic_hz);
+  RunMetrics metrics(static_cast<std::size_t>(ticks));
+  RobotState state;
+  rig.robot->Read(0.0, &state);
+  pipeline.Reset(0.0, state);
+
+  StylusSample sample;
+  PipelineOutput out;
+  const Clock::time_point start = Clock::now();
+  Clock::time_point last_progress = start;
+  for (long k = 0; k < ticks; ++k) {
+    const double t = k * dt;
+    rig.stylus->Read(t, &sample);
+    rig.robot->Read(t, &state);
+    const Clock::time_point before = Clock::now();
+    pipeline.Step(t, sample, state, &out);
+    metrics.AddStepTime(std::chrono::duration<double, std::micro>(Clock::now() - before).count());
+    rig.robot->Write(t, out.command);
+    rig.device->WriteForce(t, out.f_D);
+
+    TickRecord record;
+    record.t_s = t;
+    record.p_target_B = out.X_BE_target.translation();
+    record.p_ee_B = state.X_BE.translation();
+    record.in_contact = state.in_contact;
+    record.f_contact_B = state.f_contact_B;
+    record.f_D = out.f_D;
+    record.f_D_raw = out.f_D_raw;
+    record.saturated = out.saturated;
+    record.p_stylus_D = sample.p_DS;
+    record.p_filtered_D = out.p_DS_filtered;
+    if (rig.intention) {
+      record.has_intended = true;
+      record.p_intended_D = rig.intention->IntendedPosition(t);
+    }
+    metrics.Add(record);
+    if (trace != nullptr && sample.valid) {
+      const double values[] = {
+          sample.t_s,      sample.p_DS.x(),           sample.p_DS.y(),
+          sample.p_DS.z(), sample.clutch ? 1.0 : 0.0, sample.button2 ? 1.0 : 0.0};
+      trace->WriteRow(values, 6);
+    }
+    if (log != nullptr && k % scenario.rates.log_every == 0) {
+      tick_log.Fill(sample, state, out, row.data());
+      log->WriteRow(row.data(), row.size());
+    }
+    rig.advance_to(t + dt);
+
+    if (progress != nullptr && Clock::now() - last_progress > std::chrono::milliseconds(200)) {
+      last_progress = Clock::now();
+      const double wall = std::chrono::duration<double>(last_progress - start).count();
+      char line[160];
+      std::snprintf(line, sizeof(line), "\r[%s] %6.2f / %.2f s  %5.1fx real time ",
+                    scenario.name.c_str(), t, scenario.duration_s, wall > 0 ? t / wall : 0.0);
+      *progress << line << std::flush;
+    }
+  }
+  const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  if (progress != nullptr) *progress << "\r" << std::string(60, ' ') << "\r" << std::flush;
+
+  Figures figures = {{"ticks", static_cast<double>(ticks)},
+                     {"wall_s", wall_s},
+                     {"real_time_factor", wall_s > 0 ? scenario.duration_s / wall_s : 0.0}};
+  const Figures measured = metrics.Finish();
+  figures.insert(figures.end(), measured.begin(), measured.end());
+  return figures;
+}
+
+// {"a.b": 1, "a.c": 2, "d": 3} → {"a": {"b": 1, "c": 2}, "d": 3}: consecutive figures share groups
+void WriteFigures(const Figures& figures, JsonWriter* json) {
+  std::string group;
+  for (const auto& [name, value] : figures) {
+    const std::size_t dot = name.find('.');
+    const std::string g = dot == std::string::npos ? "" : name.substr(0, dot);
+    if (g != group) {
+      if (!group.empty()) json->EndObject();
+      if (!g.empty()) json->Key(g).BeginObject();
+      group = g;
+    }
+    json->Key(dot == std::string::npos ? name : name.substr(dot + 1)).Number(value);
+  }
+  if (!group.empty()) json->EndObject();
+}
+
+std::string SummaryJson(const Scenario& scenario, const RunResult& result) {
+  JsonWriter json(2);
+  json.BeginObject();
+  json.Key("scenario").String(scenario.name);
+  json.Key("duration_s").Number(scenario.duration_s);
+  WriteFigures(result.figures, &json);
+  json.Key("variants").BeginObject();
+  for (const auto& [name, figures] : result.variants) {
+    json.Key(name).BeginObject();
+    WriteFigures(figures, &json);
+    json.EndObject();
+  }
+  json.EndObject();
+  json.Key("expectations").BeginArray();
+  for (const ExpectationResult& e : result.expectations) {
+    json.BeginObject();
+    json.Key("name").String(e.expectation.metric);
+    json.Key("value").Number(e.value);
+    json.Key("min").Number(e.expectation.min);
+    json.Key("max").Number(e.expectation.max);
+    json.Key("ok").Bool(e.ok);
+    json.EndObject();
+  }
+  json.EndArray();
+  json.EndObject();
+  return json.str() + "\n";
+}
+
+}  // namespace
+
+PipelineConfig MakePipelineConfig(const Scenario& s, const JointVector& servo_stiffness,
+                                  const JointVector& servo_damping) {
+  PipelineConfig c;
+  c.filter_enabled = s.filter.enabled;
+  c.filter = s.filter.params;
+  c.mapping = s.mapping.params;
+  c.anchor_at_start = s.mapping.anchor_at_start;
+  c.ik.k_t_per_s = s.ik.k_t_per_s;
+  c.ik.k_r_per_s = s.ik.k_r_per_s;
+  c.ik.damping = s.ik.damping;
+  c.ik.sigma_threshold = s.ik.sigma_threshold;
+  c.ik.max_linear_m_per_s = s.ik.max_linear_m_per_s;
+  c.ik.max_angular_rad_per_s = s.ik.max_angular_rad_per_s;
+  c.ik_feedback = s.ik.feedback == "measured" ? IkFeedback::kMeasured : IkFeedback::kModel;
+  c.position_only = s.ik.position_only;
+  c.gravity_compensation = s.ik.gravity_compensation;
+  c.velocity_compensation = s.ik.velocity_compensation;
+  c.command.command_hz = s.rates.command_hz;
+  c.command.profile = s.command.profile;
+  c.command.stale_after_s = s.command.stale_after_s;
+  c.coupling = s.haptics.coupling;
+  c.reference =
+      s.haptics.reference == "raw" ? CouplingReference::kRaw : CouplingReference::kExpected;
+  c.passivity_enabled = s.haptics.passivity_enabled;
+  c.passivity = s.haptics.passivity;
+  c.servo_stiffness_n_m_per_rad = servo_stiffness;
+  c.servo_damping_n_m_s_per_rad = servo_damping;
+  return c;
+}
+
+RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
+  RunResult result;
+  result.out_dir =
+      options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + scenario.name : options.out_dir;
+  std::unique_ptr<CsvLogWriter> log;
+  if (options.write_outputs) {
+    CreateDirectories(result.out_dir);
+    for (const char* name : kOutputs) std::filesystem::remove(result.out_dir + "/" + name);
+    log = std::make_unique<CsvLogWriter>(result.out_dir + "/log.csv",
+                                         TickLog(LoadUrdfChain(scenario.robot.urdf)).columns());
+  }
+  std::unique_ptr<CsvLogWriter> trace;
+  if (!options.trace_path.empty()) {
+    trace = std::make_unique<CsvLogWriter>(
+        options.trace_path, std::vector<std::string>{"t", "x", "y", "z", "clutch", "button2"});
+  }
+  result.figures = Simulate(scenario, log.get(), trace.get(), options.progress);
+
+  // variants: the same scenario with some values changed, figures only
+  for (const Variant& variant : scenario.variants) {
+    std::vector<std::string> overrides = scenario.overrides;
+    overrides.insert(overrides.end(), variant.set.begin(), variant.set.end());
+    Scenario changed = LoadScenario(scenario.source_path, overrides);
+    changed.variants.clear();
+    result.variants.emplace_back(variant.name, Simulate(changed, nullptr, nullptr, nullptr));
+  }
+
+  for (const Expectation& e : scenario.expect) {
+    const double value = FigureValue(result.figures, e.metric);
+    const bool ok = std::isfinite(value) && value >= e.min && value <= e.max;
+    result.expectations.push_back({e, value, ok});
+    result.all_expectations_met = result.all_expectations_met && ok;
+  }
+
+  if (trace) trace->Commit();
+  if (options.write_outputs) {
+    log->Commit();
+    WriteFileAtomically(result.out_dir + "/scenario.resolved.yaml", ResolvedYaml(scenario));
+    WriteFileAtomically(result.out_dir + "/summary.json", SummaryJson(scenario, result));
+  }
+  return result;
+}
+
+}  // namespace teleop::app
