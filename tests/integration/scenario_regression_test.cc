@@ -1,0 +1,159 @@
+// Scenario regressions: the shipped scenario files run headless in the real pipeline and
+// simulation, judged on their summaries and logs. Any MuJoCo warning fails.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/io/time_series_csv.h"
+#include "app/model/source_tree.h"
+#include "app/run/scenario_runner.h"
+#include "app/scenario/scenario_loader.h"
+#include "tests/support/mujoco_warning_guard.h"
+
+namespace teleop::app {
+namespace {
+
+std::string ScenarioPath(const std::string& name) {
+  return SourceTreeRoot() + "/scenarios/" + name + ".yaml";
+}
+
+std::string OutDir(const std::string& name) { return ::testing::TempDir() + "/regression/" + name; }
+
+RunResult RunShipped(const std::string& name, const std::string& out_name = "",
+              const std::vector<std::string>& overrides = {}) {
+  testing::MujocoWarningGuard guard;
+  RunOptions options;
+  options.out_dir = OutDir(out_name.empty() ? name : out_name);
+  const RunResult result = RunScenario(LoadScenario(ScenarioPath(name), overrides), options);
+  EXPECT_TRUE(guard.Warnings().empty()) << guard.Warnings().front();
+  return result;
+}
+
+double Figure(const RunResult& r, const std::string& name) { return FigureValue(r.figures, name); }
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TimeSeriesCsv ReadLog(const std::string& dir) {
+  TimeSeriesCsv log;
+  EXPECT_EQ(ReadTimeSeriesCsv(dir + "/log.csv", &log), "");
+  return log;
+}
+
+TEST(ScenarioRegressionTest, FreeMotionNeverTouchesAndFeelsNothing) {
+  const RunResult r = RunShipped("free_motion");
+  EXPECT_EQ(Figure(r, "contact.ticks"), 0.0);
+  EXPECT_LT(Figure(r, "feedback.free_space_rms_n"), 0.05);
+  // the original raw-target law would have dragged on the hand
+  EXPECT_GT(Figure(r, "feedback.raw_free_space_rms_n"), 0.5);
+  EXPECT_TRUE(r.all_expectations_met);
+}
+
+TEST(ScenarioRegressionTest, BoxPressFeelsTheBoxWithinLimits) {
+  const RunResult r = RunShipped("box_press");
+  const double first_contact = Figure(r, "contact.first_contact_s");
+  ASSERT_TRUE(std::isfinite(first_contact)) << "no contact with the box";
+  EXPECT_LT(Figure(r, "feedback.rise_after_contact_s"), 0.05);
+  EXPECT_LT(Figure(r, "feedback.free_space_rms_n"), 0.05);
+  EXPECT_LT(Figure(r, "feedback.final_n"), 0.01);  // back to zero after the retreat
+
+  // tick by tick from the log: never above the device limit, nothing before contact
+  const TimeSeriesCsv log = ReadLog(r.out_dir);
+  const int fx = log.Column("feedback/x"), fy = log.Column("feedback/y"),
+            fz = log.Column("feedback/z");
+  const int in = log.Column("contact/in");
+  ASSERT_GE(fx, 0);
+  double max_force = 0.0, before_contact = 0.0;
+  for (std::size_t k = 0; k < log.rows(); ++k) {
+    const double f = Eigen::Vector3d(log.at(k, fx), log.at(k, fy), log.at(k, fz)).norm();
+    max_force = std::max(max_force, f);
+    if (log.at(k, log.t_column) < first_contact) before_contact = std::max(before_contact, f);
+    ASSERT_TRUE(log.at(k, in) == 0.0 || log.at(k, in) == 1.0);
+  }
+  EXPECT_LE(max_force, 3.3);
+  EXPECT_GT(max_force, 0.5);
+  EXPECT_LT(before_contact, 0.05);
+  EXPECT_TRUE(r.all_expectations_met);
+}
+
+TEST(ScenarioRegressionTest, SameScenarioTwiceGivesAByteIdenticalLog) {
+  const RunResult a = RunShipped("box_press", "box_press_a");
+  const RunResult b = RunShipped("box_press", "box_press_b");
+  const std::string log_a = Slurp(a.out_dir + "/log.csv");
+  EXPECT_GT(log_a.size(), 100000u);
+  EXPECT_TRUE(log_a == Slurp(b.out_dir + "/log.csv"));
+}
+
+TEST(ScenarioRegressionTest, RrmcCircleTracksWithinAMillimetre) {
+  const RunResult r = RunShipped("rrmc_circle");
+  EXPECT_LT(Figure(r, "tracking.rmse_after_1s_m"), 0.001);
+  ASSERT_EQ(r.variants.size(), 1u);
+  EXPECT_EQ(r.variants[0].first, "original_40hz");
+  // the original 40 Hz / 0.15 s settings track worse, but still within a few millimetres
+  const double original = FigureValue(r.variants[0].second, "tracking.rmse_after_1s_m");
+  EXPECT_GT(original, Figure(r, "tracking.rmse_after_1s_m"));
+  EXPECT_LT(original, 0.005);
+}
+
+TEST(ScenarioRegressionTest, TremorIsFilteredWithLittleLag) {
+  const RunResult r = RunShipped("tremor_filtering");
+  EXPECT_LT(Figure(r, "filter.filtered_jitter_m"), 0.5 * Figure(r, "filter.raw_jitter_m"));
+  EXPECT_LT(Figure(r, "filter.lag_s"), 0.1);
+  EXPECT_TRUE(r.all_expectations_met);
+}
+
+TEST(ScenarioRegressionTest, RecordedReplayReadsTheRecordingSampleForSample) {
+  const RunResult r = RunShipped("recorded_replay");
+  EXPECT_TRUE(r.all_expectations_met);
+  TimeSeriesCsv trace;
+  ASSERT_EQ(ReadTimeSeriesCsv(SourceTreeRoot() + "/scenarios/traces/press_demo.csv", &trace), "");
+  const TimeSeriesCsv log = ReadLog(r.out_dir);
+  ASSERT_EQ(log.rows(), trace.rows());
+  const int sx = log.Column("stylus/x"), sy = log.Column("stylus/y"), sz = log.Column("stylus/z");
+  for (std::size_t k = 0; k < log.rows(); ++k) {
+    ASSERT_EQ(log.at(k, sx), trace.at(k, trace.Column("x")));
+    ASSERT_EQ(log.at(k, sy), trace.at(k, trace.Column("y")));
+    ASSERT_EQ(log.at(k, sz), trace.at(k, trace.Column("z")));
+  }
+}
+
+TEST(ScenarioRegressionTest, OutputsAreCompleteAndTheResolvedScenarioReloads) {
+  const RunResult r = RunShipped("free_motion", "free_motion_outputs");
+  for (const char* file : {"log.csv", "summary.json", "scenario.resolved.yaml"}) {
+    EXPECT_TRUE(std::filesystem::exists(r.out_dir + "/" + file)) << file;
+    EXPECT_FALSE(std::filesystem::exists(r.out_dir + "/" + file + ".partial")) << file;
+  }
+  const std::string summary = Slurp(r.out_dir + "/summary.json");
+  for (const char* key : {"\"scenario\": \"free_motion\"", "\"real_time_factor\"", "\"tracking\"",
+                          "\"contact\"", "\"feedback\"", "\"timing\"", "\"expectations\""}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key;
+  }
+  const std::string resolved = Slurp(r.out_dir + "/scenario.resolved.yaml");
+  const Scenario reloaded = LoadScenario(r.out_dir + "/scenario.resolved.yaml");
+  EXPECT_EQ(ResolvedYaml(reloaded), resolved);
+}
+
+TEST(ScenarioRegressionTest, AFailedRunLeavesNothingThatLooksComplete) {
+  // a first, good run fills the directory; a second one that fails must not leave its outputs
+  RunShipped("free_motion", "failing");
+  const std::string dir = OutDir("failing");
+  ASSERT_TRUE(std::filesystem::exists(dir + "/summary.json"));
+  Scenario scenario = LoadScenario(ScenarioPath("free_motion"));
+  scenario.robot.backend = "hardware";  // no arm attached here: fails after the directory is set up
+  RunOptions options;
+  options.out_dir = dir;
+  EXPECT_ANY_THROW(RunScenario(scenario, options));
+  for (const char* file : {"log.csv", "summary.json", "scenario.resolved.yaml"}) {
+    EXPECT_FALSE(std::filesystem::exists(dir + "/" + file)) << file;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/" + file + ".partial")) << file;
+  }
+}
+
+}  // namespace
+}  // namespace teleop::app
