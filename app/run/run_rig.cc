@@ -55,7 +55,10 @@ RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
   std::unique_ptr<StylusSource> recording;
   if (master.source == "synthetic") {
     trace = std::make_unique<SyntheticTrace>(master.synthetic);
-    rig.intention = std::make_unique<SyntheticTrace>(master.synthetic);
+    // the filter figures compare with the intention; the operator hand's own motion is not noise
+    if (!master.operator_enabled) {
+      rig.intention = std::make_unique<SyntheticTrace>(master.synthetic);
+    }
   } else {
     recording = std::make_unique<RecordedTrace>(master.recorded_file);
   }

@@ -30,7 +30,8 @@ struct RunRig {
   std::unique_ptr<HapticDevice> device;  ///< receives the force
   std::unique_ptr<StylusSource> link;    ///< reads through the link faults (or the device)
   StylusSource* stylus{nullptr};         ///< what the pipeline reads: link or device
-  /// The operator's intended motion, when synthetic (for the filter figures); else null.
+  /// The operator's intended motion, when synthetic and without the hand model (for the filter
+  /// figures); else null.
   std::unique_ptr<SyntheticTrace> intention;
   /// The servo model, from the MJCF actuators: stiffness K [N·m/rad] and damping D.
   JointVector servo_stiffness_n_m_per_rad;

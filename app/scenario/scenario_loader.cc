@@ -246,29 +246,43 @@ void CheckScenario(const std::string& file, Scenario* s) {
   }
 }
 
-// expect: {metric: {min: x, max: y}, ...}
+// expect: {metric: {min: x, max: y}, ...}. A metric's dotted name may also be written as nested
+// groups ({feedback: {max_force_n: {max: 3.3}}}), which is what --set expect.a.b.max=… makes.
+void ReadExpectationEntries(const YAML::Node& node, const std::string& prefix,
+                            const std::string& file, const std::vector<std::string>& overridden,
+                            Scenario* s) {
+  YamlReader outer(node, file, prefix, overridden);  // checks it is a map
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    const std::string metric = prefix == "expect" ? key : prefix.substr(7) + "." + key;
+    const YAML::Node& bounds_node = item.second;
+    const bool leaf = bounds_node.IsMap() && (bounds_node["min"] || bounds_node["max"]);
+    if (!leaf && bounds_node.IsMap()) {
+      ReadExpectationEntries(bounds_node, prefix + "." + key, file, overridden, s);
+      continue;
+    }
+    const auto& known = KnownMetrics();
+    if (std::find(known.begin(), known.end(), metric) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      outer.Fail(key.c_str(), "unknown summary figure (expected one of: " + list + ")");
+    }
+    Expectation e;
+    e.metric = metric;
+    YamlReader bounds(bounds_node, file, prefix + "." + key, overridden);
+    bounds.Number("min", &e.min);
+    bounds.Number("max", &e.max);
+    bounds.RejectUnknownKeys();
+    if (e.min > e.max) outer.Fail(key.c_str(), "min is above max");
+    s->expect.push_back(e);
+  }
+}
+
 void ReadExpectations(const YAML::Node& root, const std::string& file,
                       const std::vector<std::string>& overridden, Scenario* s) {
   const YAML::Node& map = root;
   if (!map.IsMap() || !map["expect"]) return;
-  const YAML::Node expect = map["expect"];
-  YamlReader outer(expect, file, "expect", overridden);  // checks it is a map
-  for (const auto& item : expect) {
-    Expectation e;
-    e.metric = item.first.as<std::string>();
-    YamlReader bounds(item.second, file, "expect." + e.metric, overridden);
-    const auto& known = KnownMetrics();
-    if (std::find(known.begin(), known.end(), e.metric) == known.end()) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      outer.Fail(e.metric.c_str(), "unknown summary figure (expected one of: " + list + ")");
-    }
-    bounds.Number("min", &e.min);
-    bounds.Number("max", &e.max);
-    bounds.RejectUnknownKeys();
-    if (e.min > e.max) outer.Fail(e.metric.c_str(), "min is above max");
-    s->expect.push_back(e);
-  }
+  ReadExpectationEntries(map["expect"], "expect", file, overridden, s);
 }
 
 // variants: [{name: n, set: ["key=value", ...]}, ...]

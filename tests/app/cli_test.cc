@@ -98,3 +98,42 @@ TEST(CliTest, HelpExitsZero) {
 
 }  // namespace
 }  // namespace teleop::app
+
+namespace teleop::app {
+namespace {
+
+TEST(CliRunTest, ValidateAcceptsTheShippedScenariosAndRejectsBadOnes) {
+  for (const char* name : {"box_press", "free_motion", "rrmc_circle", "tremor_filtering",
+                           "recorded_replay"}) {
+    const CliResult r = RunTeleop({"validate", SourceTreeRoot() + "/scenarios/" + name + ".yaml"});
+    EXPECT_EQ(r.code, kExitOk) << name << ": " << r.err;
+  }
+  const CliResult bad = RunTeleop({"validate", SourceTreeRoot() + "/scenarios/box_press.yaml",
+                                   "--set", "haptics.max_force_n=-1"});
+  EXPECT_EQ(bad.code, kExitBadInput);
+  EXPECT_NE(bad.err.find("haptics.max_force_n"), std::string::npos) << bad.err;
+  EXPECT_EQ(RunTeleop({"validate", "/nonexistent.yaml"}).code, kExitBadInput);
+}
+
+TEST(CliRunTest, RunExitCodes) {
+  const std::string scenario = SourceTreeRoot() + "/scenarios/free_motion.yaml";
+  const std::string out = ::testing::TempDir() + "/cli_run";
+  // expectations met: 0, and the output directory is named
+  CliResult r = RunTeleop({"run", scenario, "--out", out, "--quiet", "--set", "duration_s=0.5"});
+  EXPECT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_NE(r.out.find(out), std::string::npos);
+  // an expectation that cannot hold: 1, with the FAIL line
+  r = RunTeleop({"run", scenario, "--out", out, "--set", "duration_s=0.5", "--set",
+                 "expect.feedback.max_force_n.min=1"});
+  EXPECT_EQ(r.code, kExitExpectationFailed);
+  EXPECT_NE(r.out.find("FAIL  feedback.max_force_n"), std::string::npos) << r.out;
+  // bad input: 2; a device that is not there: 3
+  EXPECT_EQ(RunTeleop({"run", scenario, "--set", "rates.haptic_hz=abc"}).code, kExitBadInput);
+  r = RunTeleop({"run", scenario, "--out", out, "--backend", "hardware"});
+  EXPECT_EQ(r.code, kExitDeviceError);
+  EXPECT_NE(r.err.find("/dev/ttyDXL"), std::string::npos) << r.err;
+  EXPECT_EQ(RunTeleop({"run", scenario, "--backend", "warp"}).code, kExitBadInput);
+}
+
+}  // namespace
+}  // namespace teleop::app

@@ -542,3 +542,40 @@ TEST(ResolvedRateIkTest, RejectsAChainWithoutVelocityLimits) {
 
 }  // namespace
 }  // namespace teleop
+
+namespace teleop {
+namespace {
+
+TEST(ResolvedRateIkMeasuredTest, ErrorOnTheMeasuredPoseIntegratesAwayAnOffset) {
+  // the "arm" always sits 1 cm below where q says (a sag the model does not know): closing the
+  // loop on the measured pose drives q until the measured pose reaches the target
+  const SerialChain chain = testing::Vx300sReferenceChain();
+  ResolvedRateIkParams params;
+  params.k_t_per_s = 10;
+  params.k_r_per_s = 10;
+  ResolvedRateIk ik(chain, params);
+  JointVector q;
+  q << 0, -0.5, 0.9, 0, -0.4, 0;
+  IkProblem problem;
+  problem.dt_s = 0.01;
+  problem.X_BE_target = chain.Forward(q);
+  problem.error_from_measured = true;
+  for (int k = 0; k < 2000; ++k) {
+    problem.q = q;
+    problem.X_BE_measured = chain.Forward(q);
+    problem.X_BE_measured.translation().z() -= 0.01;
+    ASSERT_FALSE(ik.Solve(problem, &q).code == StatusCode::kNonFiniteInput);
+  }
+  Eigen::Isometry3d measured = chain.Forward(q);
+  measured.translation().z() -= 0.01;
+  EXPECT_LT((measured.translation() - problem.X_BE_target.translation()).norm(), 1e-6);
+  // a non-finite measurement holds
+  problem.q = q;
+  problem.X_BE_measured.translation().x() = NAN;
+  JointVector held;
+  EXPECT_EQ(ik.Solve(problem, &held).code, StatusCode::kNonFiniteInput);
+  EXPECT_EQ(held, q);
+}
+
+}  // namespace
+}  // namespace teleop
