@@ -26,12 +26,18 @@ struct Status {
 /// A short name for logs: "ok", "non_finite_input", ...
 inline const char* ToString(StatusCode code) {
   switch (code) {
-    case StatusCode::kOk: return "ok";
-    case StatusCode::kNonFiniteInput: return "non_finite_input";
-    case StatusCode::kStaleInput: return "stale_input";
-    case StatusCode::kLimited: return "limited";
-    case StatusCode::kNearSingular: return "near_singular";
-    case StatusCode::kFailed: return "failed";
+    case StatusCode::kOk:
+      return "ok";
+    case StatusCode::kNonFiniteInput:
+      return "non_finite_input";
+    case StatusCode::kStaleInput:
+      return "stale_input";
+    case StatusCode::kLimited:
+      return "limited";
+    case StatusCode::kNearSingular:
+      return "near_singular";
+    case StatusCode::kFailed:
+      return "failed";
   }
   return "unknown";
 }

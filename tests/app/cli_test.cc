@@ -8,23 +8,13 @@
 #include <vector>
 
 #include "app/model/source_tree.h"
+#include "tests/support/run_cli.h"
 
 namespace teleop::app {
 namespace {
 
-struct CliResult {
-  int code;
-  std::string out, err;
-};
-
-CliResult RunTeleop(std::vector<std::string> args) {
-  args.insert(args.begin(), "teleop");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = RunCli(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
+using testing::CliResult;
+using testing::RunTeleop;
 
 TEST(CliTest, FkPrintsHomePose) {
   const CliResult r = RunTeleop({"fk", "0", "0", "0", "0", "0", "0"});
@@ -103,8 +93,8 @@ namespace teleop::app {
 namespace {
 
 TEST(CliRunTest, ValidateAcceptsTheShippedScenariosAndRejectsBadOnes) {
-  for (const char* name : {"box_press", "free_motion", "rrmc_circle", "tremor_filtering",
-                           "recorded_replay"}) {
+  for (const char* name :
+       {"box_press", "free_motion", "rrmc_circle", "tremor_filtering", "recorded_replay"}) {
     const CliResult r = RunTeleop({"validate", SourceTreeRoot() + "/scenarios/" + name + ".yaml"});
     EXPECT_EQ(r.code, kExitOk) << name << ": " << r.err;
   }

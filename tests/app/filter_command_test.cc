@@ -13,23 +13,13 @@
 
 #include "app/cli/cli.h"
 #include "core/filter/one_euro_filter.h"
+#include "tests/support/run_cli.h"
 
 namespace teleop::app {
 namespace {
 
-struct CliResult {
-  int code;
-  std::string out, err;
-};
-
-CliResult RunTeleop(std::vector<std::string> args) {
-  args.insert(args.begin(), "teleop");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = RunCli(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
+using testing::CliResult;
+using testing::RunTeleop;
 
 // writes `content` to a file of its own in the test's temporary directory
 std::string WriteFile(const std::string& name, const std::string& content) {

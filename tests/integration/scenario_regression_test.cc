@@ -22,7 +22,7 @@ std::string ScenarioPath(const std::string& name) {
 std::string OutDir(const std::string& name) { return ::testing::TempDir() + "/regression/" + name; }
 
 RunResult RunShipped(const std::string& name, const std::string& out_name = "",
-              const std::vector<std::string>& overrides = {}) {
+                     const std::vector<std::string>& overrides = {}) {
   testing::MujocoWarningGuard guard;
   RunOptions options;
   options.out_dir = OutDir(out_name.empty() ? name : out_name);
