@@ -4,6 +4,7 @@ project(teleop_testbed VERSION 0.1.0 LANGUAGES CXX)
 # Bilateral haptic teleoperation testbed: Geomagic Touch (master) -> ViperX 300s (slave).
 option(TELEOP_BUILD_TESTS "Build the GoogleTest suite and the benchmarks" ON)
 option(TELEOP_STRICT "Treat compiler warnings as errors" OFF)
+option(TELEOP_WITH_RENDER "Off-screen video with OSMesa and ffmpeg" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -11,6 +11,8 @@ packages=(
   libeigen3-dev libmujoco-dev liburdfdom-dev libyaml-cpp-dev libcli11-dev
   # MuJoCo's CMake package config asks for OpenGL even for physics-only use
   libgl-dev libopengl-dev
+  # off-screen rendering (software GL) and video encoding
+  libosmesa6-dev ffmpeg
   # tests and benchmarks (KDL is the speed and correctness reference)
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
 )

@@ -71,4 +71,12 @@ target_link_libraries(integration_tests PRIVATE teleop_app teleop_test_support G
   teleop_warnings)
 gtest_discover_tests(integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
 
+# render: off-screen frames and video, only in builds that can render
+if(TELEOP_WITH_RENDER)
+  add_executable(render_tests render/render_test.cc)
+  target_link_libraries(render_tests PRIVATE teleop_app teleop_test_support GTest::gtest_main
+    teleop_warnings)
+  gtest_discover_tests(render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 30)
+endif()
+
 add_subdirectory(bench)

@@ -4,6 +4,7 @@
 
 #include "app/cli/cli.h"
 #include "app/model/urdf_chain_loader.h"
+#include "app/render/osmesa_context.h"
 #include "app/report/atomic_file.h"
 #include "app/run/run_rig.h"
 #include "app/run/scenario_runner.h"
@@ -45,6 +46,7 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
   run->add_option("--backend", options->backend, "sim or hardware (overrides robot.backend)")
       ->check(CLI::IsMember({"sim", "hardware"}));
   run->add_flag("--quiet", options->quiet, "no progress line");
+  run->add_flag("--render", options->render, "also write video.mp4 (off-screen, H.264)");
   run->add_option("--record-trace", options->record_trace,
                   "also write the stylus samples as a trace CSV (t, x, y, z, clutch, button2)");
   return run;
@@ -75,6 +77,7 @@ int RunRun(const RunCommandOptions& options, bool terminal, std::ostream& out, s
     run.out_dir = options.out_dir;
     run.progress = terminal && !options.quiet ? &out : nullptr;
     run.trace_path = options.record_trace;
+    run.render = options.render;
     const RunResult result = RunScenario(scenario, run);
     out << scenario.name << ": " << Format(scenario.duration_s) << " s simulated at "
         << Format(FigureValue(result.figures, "real_time_factor")) << "x real time -> "
@@ -97,6 +100,9 @@ int RunRun(const RunCommandOptions& options, bool terminal, std::ostream& out, s
     err << "teleop run: " << e.what() << "\n";
     return kExitDeviceError;
   } catch (const OutputError& e) {
+    err << "teleop run: " << e.what() << "\n";
+    return kExitDeviceError;
+  } catch (const RenderError& e) {
     err << "teleop run: " << e.what() << "\n";
     return kExitDeviceError;
   }

@@ -14,6 +14,7 @@ struct RunCommandOptions {
   std::string backend;           ///< "" keeps the scenario's robot.backend
   std::vector<std::string> set;  ///< --set key=value, in order
   bool quiet{false};
+  bool render{false};        ///< --render
   std::string record_trace;  ///< --record-trace FILE
 };
 

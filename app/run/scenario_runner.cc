@@ -12,6 +12,7 @@
 #include "app/report/json_writer.h"
 #include "app/run/run_rig.h"
 #include "app/run/tick_log.h"
+#include "app/run/video_recording.h"
 #include "app/scenario/scenario_loader.h"
 
 namespace teleop::app {
@@ -19,11 +20,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kOutputs[] = {"log.csv", "summary.json", "scenario.resolved.yaml"};
+constexpr const char* kOutputs[] = {"log.csv", "summary.json", "scenario.resolved.yaml",
+                                    "video.mp4"};
 
 // the figures of one run, without writing anything but the log (when given)
 Figures Simulate(const Scenario& scenario, CsvLogWriter* log, CsvLogWriter* trace,
-                 std::ostream* progress) {
+                 const std::string& video_path, std::ostream* progress) {
   const SerialChain chain = LoadUrdfChain(scenario.robot.urdf);
   RunRig rig = MakeRunRig(scenario, chain);
   TeleopPipeline pipeline(MakePipelineConfig(scenario, rig.servo_stiffness_n_m_per_rad,
@@ -38,6 +40,18 @@ Figures Simulate(const Scenario& scenario, CsvLogWriter* log, CsvLogWriter* trac
   RobotState state;
   rig.robot->Read(0.0, &state);
   pipeline.Reset(0.0, state);
+
+  // the video, if asked for: frames due in simulated time, the first one at t = 0
+  std::unique_ptr<VideoRecording> video;
+  const double last_frame_t = scenario.duration_s - 0.5 / scenario.render.fps;
+  FrameDecorations decorations;
+  decorations.show_target = true;
+  decorations.show_contact = true;
+  if (!video_path.empty()) {
+    video = std::make_unique<VideoRecording>(rig.world.get(), scenario.render, video_path);
+    decorations.p_target_B = decorations.p_contact_B = state.X_BE.translation();
+    video->Update(0.0, decorations);
+  }
 
   StylusSample sample;
   PipelineOutput out;
@@ -80,13 +94,25 @@ Figures Simulate(const Scenario& scenario, CsvLogWriter* log, CsvLogWriter* trac
       log->WriteRow(row.data(), row.size());
     }
     rig.advance_to(t + dt);
+    if (video && t + dt <= last_frame_t) {
+      decorations.t_s = t + dt;
+      decorations.p_target_B = out.X_BE_target.translation();
+      decorations.p_contact_B = state.X_BE.translation();
+      decorations.f_contact_B = state.f_contact_B;
+      decorations.feedback_n = out.f_D.norm();
+      video->Update(t + dt, decorations);
+    }
 
     if (progress != nullptr && Clock::now() - last_progress > std::chrono::milliseconds(200)) {
       last_progress = Clock::now();
       const double wall = std::chrono::duration<double>(last_progress - start).count();
-      char line[160];
-      std::snprintf(line, sizeof(line), "\r[%s] %6.2f / %.2f s  %5.1fx real time ",
-                    scenario.name.c_str(), t, scenario.duration_s, wall > 0 ? t / wall : 0.0);
+      const double rate = wall > 0 ? t / wall : 0.0;
+      const double eta = rate > 0 ? (scenario.duration_s - t) / rate : 0.0;
+      const int filled = static_cast<int>(20.0 * t / scenario.duration_s);
+      char line[200];
+      std::snprintf(
+          line, sizeof(line), "\r[%s] [%-20.*s] %6.2f / %.2f s  %5.1fx real time  ETA %4.1f s ",
+          scenario.name.c_str(), filled, "####################", t, scenario.duration_s, rate, eta);
       *progress << line << std::flush;
     }
   }
@@ -98,6 +124,12 @@ Figures Simulate(const Scenario& scenario, CsvLogWriter* log, CsvLogWriter* trac
                      {"real_time_factor", wall_s > 0 ? scenario.duration_s / wall_s : 0.0}};
   const Figures measured = metrics.Finish();
   figures.insert(figures.end(), measured.begin(), measured.end());
+  if (video) {
+    video->Finish();
+    const double render_s = video->render_wall_s();
+    figures.push_back({"render.frames", static_cast<double>(video->frames())});
+    figures.push_back({"render.fps", render_s > 0 ? video->frames() / render_s : 0.0});
+  }
   return figures;
 }
 
@@ -193,7 +225,10 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     trace = std::make_unique<CsvLogWriter>(
         options.trace_path, std::vector<std::string>{"t", "x", "y", "z", "clutch", "button2"});
   }
-  result.figures = Simulate(scenario, log.get(), trace.get(), options.progress);
+  const bool render = options.render || scenario.render.enabled;
+  const std::string video_path =
+      render && options.write_outputs ? result.out_dir + "/video.mp4" : std::string();
+  result.figures = Simulate(scenario, log.get(), trace.get(), video_path, options.progress);
 
   // variants: the same scenario with some values changed, figures only
   for (const Variant& variant : scenario.variants) {
@@ -201,7 +236,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     overrides.insert(overrides.end(), variant.set.begin(), variant.set.end());
     Scenario changed = LoadScenario(scenario.source_path, overrides);
     changed.variants.clear();
-    result.variants.emplace_back(variant.name, Simulate(changed, nullptr, nullptr, nullptr));
+    result.variants.emplace_back(variant.name, Simulate(changed, nullptr, nullptr, "", nullptr));
   }
 
   for (const Expectation& e : scenario.expect) {

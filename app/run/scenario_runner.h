@@ -3,6 +3,7 @@
 ///   <out>/scenario.resolved.yaml   every value used
 ///   <out>/log.csv                  one row per logged tick (TickLog's columns)
 ///   <out>/summary.json             the figures, variants and expectations
+///   <out>/video.mp4                with rendering: H.264 at render.fps of simulated time
 /// Each file is written under a temporary name and renamed when complete; outputs of an earlier
 /// run in the same directory are removed first, so a failed run never leaves a file that looks
 /// like its result.
@@ -23,6 +24,7 @@ namespace teleop::app {
 struct RunOptions {
   std::string out_dir;              ///< default: <source tree>/renders/<scenario name>
   bool write_outputs{true};         ///< false: figures only (variants, benchmarks)
+  bool render{false};               ///< also write video.mp4 (as render.enabled does)
   std::ostream* progress{nullptr};  ///< a terminal to draw a progress line on, or null
   /// If set, the stylus samples the pipeline read are written there as a recorded trace
   /// (t, x, y, z, clutch, button2), ready for master.source: recorded.

@@ -87,6 +87,20 @@ struct FaultsConfig {
   double noise_m{0.0};    ///< white noise added to the stylus position
 };
 
+struct RenderConfig {
+  bool enabled{false};
+  double fps{30.0};             ///< frames per second of simulated time
+  int width{640};               ///< even, at most the model's offwidth
+  int height{480};              ///< even, at most the model's offheight
+  std::string camera{"front"};  ///< a named camera of the scene, or "free" (the values below)
+  double azimuth_deg{140.0};
+  double elevation_deg{-20.0};
+  double distance_m{1.3};
+  Eigen::Vector3d lookat_m{0.35, 0.0, 0.15};
+  bool shadows{false};  ///< shadow mapping (costly in software rendering)
+  int multisamples{0};  ///< off-screen anti-aliasing samples
+};
+
 /// One `expect:` line: a summary figure and its bounds.
 struct Expectation {
   std::string metric;  ///< a dotted summary key, e.g. "feedback.free_space_rms_n"
@@ -115,6 +129,7 @@ struct Scenario {
   CommandConfig command;
   HapticsConfig haptics;
   FaultsConfig faults;
+  RenderConfig render;
   std::vector<Expectation> expect;
   std::vector<Variant> variants;
 };

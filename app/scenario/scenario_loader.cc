@@ -162,6 +162,21 @@ void VisitFields(V& v, FaultsConfig* p) {
 }
 
 template <class V>
+void VisitFields(V& v, RenderConfig* p) {
+  v.Bool("enabled", &p->enabled);
+  v.Number("fps", &p->fps, {0, 240, true, false});
+  v.Integer("width", &p->width, 16, 4096);
+  v.Integer("height", &p->height, 16, 4096);
+  v.String("camera", &p->camera);
+  v.Number("azimuth_deg", &p->azimuth_deg, Range::Closed(-360, 360));
+  v.Number("elevation_deg", &p->elevation_deg, Range::Closed(-90, 90));
+  v.Number("distance_m", &p->distance_m, {0, 100, true, false});
+  v.Vector3("lookat_m", &p->lookat_m, Range::Closed(-10, 10));
+  v.Bool("shadows", &p->shadows);
+  v.Integer("multisamples", &p->multisamples, 0, 16);
+}
+
+template <class V>
 void VisitFields(V& v, Scenario* s) {
   v.String("name", &s->name);
   v.Number("duration_s", &s->duration_s, {0, 3600, true, false});
@@ -175,6 +190,7 @@ void VisitFields(V& v, Scenario* s) {
   v.Section("command", [&](V& x) { VisitFields(x, &s->command); });
   v.Section("haptics", [&](V& x) { VisitFields(x, &s->haptics); });
   v.Section("faults", [&](V& x) { VisitFields(x, &s->faults); });
+  v.Section("render", [&](V& x) { VisitFields(x, &s->render); });
 }
 
 // ---- checks across fields, after reading ----
@@ -241,6 +257,9 @@ void CheckScenario(const std::string& file, Scenario* s) {
   Check(file, "haptics", s->haptics.coupling.Validate());
   s->haptics.passivity.max_force_n = s->haptics.coupling.max_force_n;
   Check(file, "haptics.passivity", s->haptics.passivity.Validate());
+  if (s->render.width % 2 != 0 || s->render.height % 2 != 0) {
+    throw ScenarioError(file + ": render: width and height must be even (the video is yuv420p)");
+  }
   if (s->duration_s * r.haptic_hz > 1e8) {
     throw ScenarioError(file + ": duration_s: too many ticks (duration_s × haptic_hz > 1e8)");
   }

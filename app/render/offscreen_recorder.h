@@ -1,0 +1,81 @@
+#pragma once
+/// OffscreenRecorder: draws a MuJoCo world into an off-screen framebuffer and reads frames back as
+/// RGB images with the first row at the top (MuJoCo's readback is bottom-up; the rows are flipped
+/// in exactly one place, ReadFrame).
+///
+/// Setup checks what MuJoCo would otherwise get wrong silently: the off-screen buffer must really
+/// be active after mjr_setBuffer, and the requested size must fit the model's off-screen size
+/// (<visual><global offwidth offheight>). Scene quality (shadow map size, multisampling) can be
+/// lowered per run for speed. Decorations: a translucent marker at the mapped target, the contact
+/// force as an arrow, and an overlay with the time and the forces.
+/// Create, use and destroy on one thread, with an OsMesaContext alive and current.
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "app/render/osmesa_context.h"
+
+namespace teleop::app {
+
+struct CameraSpec {
+  std::string name;  ///< a named camera of the model; empty: the free camera below
+  double azimuth_deg{140.0};
+  double elevation_deg{-20.0};
+  double distance_m{1.3};
+  Eigen::Vector3d lookat_m{0.35, 0.0, 0.15};
+};
+
+struct RecorderSpec {
+  int width{640};
+  int height{480};
+  CameraSpec camera;
+  int shadow_size{0};   ///< shadow map size; 0 = no shadows
+  int multisamples{0};  ///< off-screen multisampling
+};
+
+/// What to draw on top of the scene for one frame.
+struct FrameDecorations {
+  double t_s{0.0};
+  bool show_target{false};
+  Eigen::Vector3d p_target_B{Eigen::Vector3d::Zero()};
+  bool show_contact{false};
+  Eigen::Vector3d p_contact_B{Eigen::Vector3d::Zero()};  ///< where the arrow starts
+  Eigen::Vector3d f_contact_B{Eigen::Vector3d::Zero()};  ///< force on the robot [N]
+  double feedback_n{0.0};                                ///< |force on the stylus| [N]
+};
+
+class OffscreenRecorder {
+ public:
+  /// `model` must outlive the recorder; its vis.quality settings are overridden by `spec` for the
+  /// render context. Throws RenderError (buffer not active, size too large, unknown camera).
+  OffscreenRecorder(const mjModel& model, const RecorderSpec& spec);
+  ~OffscreenRecorder();
+  OffscreenRecorder(const OffscreenRecorder&) = delete;
+  OffscreenRecorder& operator=(const OffscreenRecorder&) = delete;
+
+  /// Renders `data` with `decorations` and reads the frame into `rgb` (width·height·3 bytes, top
+  /// row first).
+  void Render(mjData* data, const FrameDecorations& decorations, std::vector<unsigned char>* rgb);
+
+  int width() const { return spec_.width; }
+  int height() const { return spec_.height; }
+
+ private:
+  void AddDecorations(const FrameDecorations& decorations);
+  // reads the framebuffer and flips it to top-down: the only flip in the program
+  void ReadFrame(std::vector<unsigned char>* rgb);
+
+  mjModel model_copy_;  // shallow copy for the changed quality settings (pointers shared)
+  const mjModel& model_;
+  RecorderSpec spec_;
+  mjvScene scene_;
+  mjvCamera camera_;
+  mjvOption option_;
+  mjrContext context_;
+  std::vector<unsigned char> bottom_up_;
+};
+
+}  // namespace teleop::app
