@@ -23,3 +23,9 @@ target_link_libraries(ik_bench PRIVATE teleop_app teleop_kdl_support benchmark::
 # one pipeline tick (issue bar: median <= 5 us):  build/tests/bench/pipeline_bench
 add_executable(pipeline_bench pipeline_bench.cc)
 target_link_libraries(pipeline_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+
+# frames per second of render + encode vs MuJoCo's record.cc approach:  build/tests/bench/render_bench
+if(TELEOP_WITH_RENDER)
+  add_executable(render_bench render_bench.cc)
+  target_link_libraries(render_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+endif()
