@@ -23,3 +23,7 @@ target_link_libraries(ik_bench PRIVATE teleop_app teleop_kdl_support benchmark::
 # one pipeline tick (issue bar: median <= 5 us):  build/tests/bench/pipeline_bench
 add_executable(pipeline_bench pipeline_bench.cc)
 target_link_libraries(pipeline_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+
+# one live-telemetry datagram of the full log row:  build/tests/bench/telemetry_bench
+add_executable(telemetry_bench telemetry_bench.cc)
+target_link_libraries(telemetry_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
