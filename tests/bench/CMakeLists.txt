@@ -29,3 +29,7 @@ if(TELEOP_WITH_RENDER)
   add_executable(render_bench render_bench.cc)
   target_link_libraries(render_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
 endif()
+
+# one live-telemetry datagram of the full log row:  build/tests/bench/telemetry_bench
+add_executable(telemetry_bench telemetry_bench.cc)
+target_link_libraries(telemetry_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
