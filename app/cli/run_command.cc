@@ -47,6 +47,12 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
       ->check(CLI::IsMember({"sim", "hardware"}));
   run->add_flag("--quiet", options->quiet, "no progress line");
   run->add_flag("--render", options->render, "also write video.mp4 (off-screen, H.264)");
+  run->add_option("--telemetry", options->telemetry,
+                  "stream the log columns live as JSON datagrams, PlotJuggler's UDP server "
+                  "format, e.g. udp://127.0.0.1:9870");
+  run->add_option("--telemetry-every", options->telemetry_every,
+                  "one datagram every N ticks (default 10: 100 Hz at 1 kHz)")
+      ->check(CLI::Range(1, 1000000));
   run->add_option("--record-trace", options->record_trace,
                   "also write the stylus samples as a trace CSV (t, x, y, z, clutch, button2)");
   return run;
@@ -78,6 +84,8 @@ int RunRun(const RunCommandOptions& options, bool terminal, std::ostream& out, s
     run.progress = terminal && !options.quiet ? &out : nullptr;
     run.trace_path = options.record_trace;
     run.render = options.render;
+    run.telemetry_url = options.telemetry;
+    run.telemetry_every = options.telemetry_every;
     const RunResult result = RunScenario(scenario, run);
     out << scenario.name << ": " << Format(scenario.duration_s) << " s simulated at "
         << Format(FigureValue(result.figures, "real_time_factor")) << "x real time -> "

@@ -15,6 +15,8 @@ struct RunCommandOptions {
   std::vector<std::string> set;  ///< --set key=value, in order
   bool quiet{false};
   bool render{false};        ///< --render
+  std::string telemetry;     ///< --telemetry udp://host:port
+  int telemetry_every{10};   ///< --telemetry-every N
   std::string record_trace;  ///< --record-trace FILE
 };
 

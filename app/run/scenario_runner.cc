@@ -10,6 +10,7 @@
 #include "app/report/atomic_file.h"
 #include "app/report/csv_log_writer.h"
 #include "app/report/json_writer.h"
+#include "app/report/udp_telemetry.h"
 #include "app/run/run_rig.h"
 #include "app/run/tick_log.h"
 #include "app/run/video_recording.h"
@@ -25,7 +26,7 @@ constexpr const char* kOutputs[] = {"log.csv", "summary.json", "scenario.resolve
 
 // the figures of one run, without writing anything but the log (when given)
 Figures Simulate(const Scenario& scenario, CsvLogWriter* log, CsvLogWriter* trace,
-                 const std::string& video_path, std::ostream* progress) {
+                 const std::string& video_path, UdpTelemetry* telemetry, std::ostream* progress) {
   const SerialChain chain = LoadUrdfChain(scenario.robot.urdf);
   RunRig rig = MakeRunRig(scenario, chain);
   TeleopPipeline pipeline(MakePipelineConfig(scenario, rig.servo_stiffness_n_m_per_rad,
@@ -89,10 +90,10 @@ Figures Simulate(const Scenario& scenario, CsvLogWriter* log, CsvLogWriter* trac
           sample.p_DS.z(), sample.clutch ? 1.0 : 0.0, sample.button2 ? 1.0 : 0.0};
       trace->WriteRow(values, 6);
     }
-    if (log != nullptr && k % scenario.rates.log_every == 0) {
-      tick_log.Fill(sample, state, out, row.data());
-      log->WriteRow(row.data(), row.size());
-    }
+    const bool log_due = log != nullptr && k % scenario.rates.log_every == 0;
+    if (log_due || telemetry != nullptr) tick_log.Fill(sample, state, out, row.data());
+    if (log_due) log->WriteRow(row.data(), row.size());
+    if (telemetry != nullptr) telemetry->Send(row.data());
     rig.advance_to(t + dt);
     if (video && t + dt <= last_frame_t) {
       decorations.t_s = t + dt;
@@ -213,6 +214,17 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   RunResult result;
   result.out_dir =
       options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + scenario.name : options.out_dir;
+  // live telemetry: checked before anything is written
+  std::unique_ptr<UdpTelemetry> telemetry;
+  if (!options.telemetry_url.empty()) {
+    try {
+      telemetry = std::make_unique<UdpTelemetry>(
+          options.telemetry_url, TickLog(LoadUrdfChain(scenario.robot.urdf)).columns(),
+          options.telemetry_every);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(std::string("--telemetry: ") + e.what());
+    }
+  }
   std::unique_ptr<CsvLogWriter> log;
   if (options.write_outputs) {
     CreateDirectories(result.out_dir);
@@ -228,7 +240,12 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   const bool render = options.render || scenario.render.enabled;
   const std::string video_path =
       render && options.write_outputs ? result.out_dir + "/video.mp4" : std::string();
-  result.figures = Simulate(scenario, log.get(), trace.get(), video_path, options.progress);
+  result.figures =
+      Simulate(scenario, log.get(), trace.get(), video_path, telemetry.get(), options.progress);
+  if (telemetry) {
+    result.figures.push_back({"telemetry.sent", static_cast<double>(telemetry->sent())});
+    result.figures.push_back({"telemetry.dropped", static_cast<double>(telemetry->dropped())});
+  }
 
   // variants: the same scenario with some values changed, figures only
   for (const Variant& variant : scenario.variants) {
@@ -236,7 +253,8 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     overrides.insert(overrides.end(), variant.set.begin(), variant.set.end());
     Scenario changed = LoadScenario(scenario.source_path, overrides);
     changed.variants.clear();
-    result.variants.emplace_back(variant.name, Simulate(changed, nullptr, nullptr, "", nullptr));
+    result.variants.emplace_back(variant.name,
+                                 Simulate(changed, nullptr, nullptr, "", nullptr, nullptr));
   }
 
   for (const Expectation& e : scenario.expect) {

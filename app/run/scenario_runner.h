@@ -22,9 +22,12 @@
 namespace teleop::app {
 
 struct RunOptions {
-  std::string out_dir;              ///< default: <source tree>/renders/<scenario name>
-  bool write_outputs{true};         ///< false: figures only (variants, benchmarks)
-  bool render{false};               ///< also write video.mp4 (as render.enabled does)
+  std::string out_dir;       ///< default: <source tree>/renders/<scenario name>
+  bool write_outputs{true};  ///< false: figures only (variants, benchmarks)
+  bool render{false};        ///< also write video.mp4 (as render.enabled does)
+  /// udp://A.B.C.D:PORT: stream every telemetry_every-th tick's log row as a JSON datagram
+  std::string telemetry_url;
+  int telemetry_every{10};
   std::ostream* progress{nullptr};  ///< a terminal to draw a progress line on, or null
   /// If set, the stylus samples the pipeline read are written there as a recorded trace
   /// (t, x, y, z, clutch, button2), ready for master.source: recorded.

@@ -21,6 +21,7 @@
 #include "app/model/urdf_chain_loader.h"
 #include "app/run/tick_log.h"
 #include "tests/support/allocation_counter.h"
+#include "tests/support/udp_receiver.h"
 
 namespace teleop::app {
 namespace {
@@ -28,45 +29,7 @@ namespace {
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A UDP socket bound on 127.0.0.1 at a port the OS picks; Receive waits at most 2 s.
-class Receiver {
- public:
-  Receiver() {
-    fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    if (fd_ < 0) throw std::system_error(errno, std::generic_category(), "receiver socket");
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    address.sin_port = 0;
-    socklen_t length = sizeof(address);
-    timeval timeout{2, 0};
-    if (::bind(fd_, reinterpret_cast<sockaddr*>(&address), sizeof(address)) != 0 ||
-        ::getsockname(fd_, reinterpret_cast<sockaddr*>(&address), &length) != 0 ||
-        ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof(timeout)) != 0) {
-      const int error = errno;
-      ::close(fd_);
-      throw std::system_error(error, std::generic_category(), "receiver bind");
-    }
-    port_ = ntohs(address.sin_port);
-  }
-  ~Receiver() { ::close(fd_); }
-  Receiver(const Receiver&) = delete;
-  Receiver& operator=(const Receiver&) = delete;
-
-  std::string url() const { return "udp://127.0.0.1:" + std::to_string(port_); }
-
-  /// The next datagram's text, or "<nothing>" after the timeout.
-  std::string Receive() {
-    std::vector<char> buffer(65536);
-    const ssize_t n = ::recv(fd_, buffer.data(), buffer.size(), 0);
-    if (n < 0) return "<nothing>";
-    return std::string(buffer.data(), static_cast<std::size_t>(n));
-  }
-
- private:
-  int fd_{-1};
-  int port_{0};
-};
+using testing::Receiver;
 
 // a port nobody listens on: bound by the OS, then released
 std::string ClosedPortUrl() {

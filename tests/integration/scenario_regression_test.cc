@@ -11,6 +11,7 @@
 #include "app/run/scenario_runner.h"
 #include "app/scenario/scenario_loader.h"
 #include "tests/support/mujoco_warning_guard.h"
+#include "tests/support/udp_receiver.h"
 
 namespace teleop::app {
 namespace {
@@ -153,6 +154,21 @@ TEST(ScenarioRegressionTest, AFailedRunLeavesNothingThatLooksComplete) {
     EXPECT_FALSE(std::filesystem::exists(dir + "/" + file)) << file;
     EXPECT_FALSE(std::filesystem::exists(dir + "/" + file + ".partial")) << file;
   }
+}
+
+TEST(ScenarioRegressionTest, LiveTelemetryArrivesOnLoopbackWhileTheRunGoesOn) {
+  testing::Receiver receiver;
+  RunOptions options;
+  options.write_outputs = false;
+  options.telemetry_url = receiver.url();
+  options.telemetry_every = 10;
+  const RunResult r =
+      RunScenario(LoadScenario(ScenarioPath("free_motion"), {"duration_s=0.1"}), options);
+  EXPECT_EQ(FigureValue(r.figures, "telemetry.sent"), 10.0);  // 100 ticks, one in ten
+  const std::string first = receiver.Receive();
+  EXPECT_EQ(first.rfind("{\"timestamp\":0,\"stylus\":{\"x\":", 0), 0u) << first;
+  EXPECT_NE(first.find("\"q\":{\"waist\":"), std::string::npos) << first;
+  EXPECT_EQ(receiver.Receive().rfind("{\"timestamp\":0.01,", 0), 0u);
 }
 
 }  // namespace
