@@ -13,6 +13,7 @@ add_library(teleop_app STATIC
   report/atomic_file.cc
   report/csv_log_writer.cc
   report/json_writer.cc
+  report/plots.cc
   run/run_metrics.cc
   run/run_rig.cc
   run/scenario_runner.cc

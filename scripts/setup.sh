@@ -11,6 +11,8 @@ packages=(
   libeigen3-dev libmujoco-dev liburdfdom-dev libyaml-cpp-dev libcli11-dev
   # MuJoCo's CMake package config asks for OpenGL even for physics-only use
   libgl-dev libopengl-dev
+  # the run's plots (app/report/plots): gnuplot 5.4 with the pngcairo terminal, no X11
+  gnuplot-nox
   # tests and benchmarks (KDL is the speed and correctness reference)
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
 )

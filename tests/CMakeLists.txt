@@ -49,6 +49,7 @@ add_executable(app_tests
   app/model_agreement_test.cc
   app/mujoco_robot_test.cc
   app/mujoco_world_test.cc
+  app/plots_test.cc
   app/recorded_trace_test.cc
   app/report_test.cc
   app/scenario_loader_test.cc
