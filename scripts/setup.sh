@@ -13,6 +13,8 @@ packages=(
   libgl-dev libopengl-dev
   # off-screen rendering (software GL) and video encoding
   libosmesa6-dev ffmpeg
+  # the run's plots (app/report/plots): gnuplot 5.4 with the pngcairo terminal, no X11
+  gnuplot-nox
   # tests and benchmarks (KDL is the speed and correctness reference)
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
 )
