@@ -25,6 +25,7 @@ set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "$
 find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
 
 # one warning policy for every target of ours
 add_library(teleop_warnings INTERFACE)

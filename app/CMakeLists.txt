@@ -30,20 +30,19 @@ target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INC
 target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(teleop_app
   PUBLIC teleop_core mujoco::mujoco yaml-cpp
-  PRIVATE ${urdfdom_LIBRARIES} CLI11::CLI11 teleop_warnings)
+  PRIVATE ${urdfdom_LIBRARIES} CLI11::CLI11 Threads::Threads teleop_warnings)
 
 # rendering: OSMesa (software GL) for MuJoCo's off-screen buffer, ffmpeg for the video
 if(TELEOP_WITH_RENDER)
   find_library(OSMESA_LIBRARY OSMesa REQUIRED)
   find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
-  find_package(Threads REQUIRED)
   target_sources(teleop_app PRIVATE
     render/offscreen_recorder.cc
     render/osmesa_context.cc
     render/video_encoder.cc
     run/video_recording.cc)
   target_include_directories(teleop_app PRIVATE ${OSMESA_INCLUDE_DIR})
-  target_link_libraries(teleop_app PRIVATE ${OSMESA_LIBRARY} Threads::Threads)
+  target_link_libraries(teleop_app PRIVATE ${OSMESA_LIBRARY})
 else()
   target_sources(teleop_app PRIVATE run/video_recording_disabled.cc)
 endif()

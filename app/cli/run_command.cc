@@ -47,6 +47,7 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
       ->check(CLI::IsMember({"sim", "hardware"}));
   run->add_flag("--quiet", options->quiet, "no progress line");
   run->add_flag("--render", options->render, "also write video.mp4 (off-screen, H.264)");
+  run->add_flag("--no-plots", options->no_plots, "skip plots/*.png");
   run->add_option("--telemetry", options->telemetry,
                   "stream the log columns live as JSON datagrams, PlotJuggler's UDP server "
                   "format, e.g. udp://127.0.0.1:9870");
@@ -84,6 +85,7 @@ int RunRun(const RunCommandOptions& options, bool terminal, std::ostream& out, s
     run.progress = terminal && !options.quiet ? &out : nullptr;
     run.trace_path = options.record_trace;
     run.render = options.render;
+    run.plots = !options.no_plots;
     run.telemetry_url = options.telemetry;
     run.telemetry_every = options.telemetry_every;
     const RunResult result = RunScenario(scenario, run);

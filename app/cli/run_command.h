@@ -15,6 +15,7 @@ struct RunCommandOptions {
   std::vector<std::string> set;  ///< --set key=value, in order
   bool quiet{false};
   bool render{false};        ///< --render
+  bool no_plots{false};      ///< --no-plots
   std::string telemetry;     ///< --telemetry udp://host:port
   int telemetry_every{10};   ///< --telemetry-every N
   std::string record_trace;  ///< --record-trace FILE

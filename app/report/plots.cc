@@ -11,8 +11,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <stdexcept>
 
 #include "app/report/atomic_file.h"
@@ -421,13 +423,30 @@ void WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
 
   CreateDirectories(plots_dir);
   // draw every plot under its partial name first, so a failure leaves no new plot at all
+  // (one gnuplot per plot, all at once: most of their time is reading the CSV)
   PartialFiles partials;
+  std::vector<std::future<void>> running;
   for (const PlotJob& job : jobs) {
     const std::string path = plots_dir + "/" + job.file;
-    const std::string partial = path + kPartialSuffix;
-    partials.Add(partial);
-    RunGnuplot(Script(log_csv_path, partial, job, spec), path);
-    if (!std::filesystem::exists(partial)) throw OutputError(path + ": gnuplot wrote nothing");
+    partials.Add(path + kPartialSuffix);
+    running.push_back(std::async(std::launch::async, [&log_csv_path, &spec, &job, path] {
+      RunGnuplot(Script(log_csv_path, path + kPartialSuffix, job, spec), path);
+    }));
+  }
+  std::exception_ptr failure;
+  for (std::future<void>& plot : running) {
+    try {
+      plot.get();
+    } catch (...) {
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  for (const PlotJob& job : jobs) {
+    const std::string path = plots_dir + "/" + job.file;
+    if (!std::filesystem::exists(path + kPartialSuffix)) {
+      throw OutputError(path + ": gnuplot wrote nothing");
+    }
   }
   for (const PlotJob& job : jobs) {
     const std::string path = plots_dir + "/" + job.file;

@@ -10,6 +10,7 @@
 #include "app/report/atomic_file.h"
 #include "app/report/csv_log_writer.h"
 #include "app/report/json_writer.h"
+#include "app/report/plots.h"
 #include "app/report/udp_telemetry.h"
 #include "app/run/run_rig.h"
 #include "app/run/tick_log.h"
@@ -229,6 +230,9 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   if (options.write_outputs) {
     CreateDirectories(result.out_dir);
     for (const char* name : kOutputs) std::filesystem::remove(result.out_dir + "/" + name);
+    for (const std::string& name : PlotFileNames()) {
+      std::filesystem::remove(result.out_dir + "/plots/" + name);
+    }
     log = std::make_unique<CsvLogWriter>(result.out_dir + "/log.csv",
                                          TickLog(LoadUrdfChain(scenario.robot.urdf)).columns());
   }
@@ -269,6 +273,15 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     log->Commit();
     WriteFileAtomically(result.out_dir + "/scenario.resolved.yaml", ResolvedYaml(scenario));
     WriteFileAtomically(result.out_dir + "/summary.json", SummaryJson(scenario, result));
+    if (options.plots) {
+      const SerialChain chain = LoadUrdfChain(scenario.robot.urdf);
+      PlotSpec spec;
+      spec.deadband_m = scenario.haptics.coupling.deadband_m;
+      spec.max_force_n = scenario.haptics.coupling.max_force_n;
+      spec.lower_rad = chain.lower_limits();
+      spec.upper_rad = chain.upper_limits();
+      WritePlots(result.out_dir + "/log.csv", result.out_dir + "/plots", spec);
+    }
   }
   return result;
 }

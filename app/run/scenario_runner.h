@@ -4,6 +4,7 @@
 ///   <out>/log.csv                  one row per logged tick (TickLog's columns)
 ///   <out>/summary.json             the figures, variants and expectations
 ///   <out>/video.mp4                with rendering: H.264 at render.fps of simulated time
+///   <out>/plots/*.png              tracking, tracking error, forces, joints (unless plots off)
 /// Each file is written under a temporary name and renamed when complete; outputs of an earlier
 /// run in the same directory are removed first, so a failed run never leaves a file that looks
 /// like its result.
@@ -25,6 +26,7 @@ struct RunOptions {
   std::string out_dir;       ///< default: <source tree>/renders/<scenario name>
   bool write_outputs{true};  ///< false: figures only (variants, benchmarks)
   bool render{false};        ///< also write video.mp4 (as render.enabled does)
+  bool plots{true};          ///< draw plots/*.png from the log (gnuplot)
   /// udp://A.B.C.D:PORT: stream every telemetry_every-th tick's log row as a JSON datagram
   std::string telemetry_url;
   int telemetry_every{10};

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -110,10 +111,11 @@ TEST(CliRunTest, RunExitCodes) {
   const std::string out = ::testing::TempDir() + "/cli_run";
   // expectations met: 0, and the output directory is named
   CliResult r = RunTeleop({"run", scenario, "--out", out, "--quiet", "--set", "duration_s=0.5"});
+  EXPECT_TRUE(std::ifstream(out + "/plots/force.png").good());
   EXPECT_EQ(r.code, kExitOk) << r.err;
   EXPECT_NE(r.out.find(out), std::string::npos);
   // an expectation that cannot hold: 1, with the FAIL line
-  r = RunTeleop({"run", scenario, "--out", out, "--set", "duration_s=0.5", "--set",
+  r = RunTeleop({"run", scenario, "--out", out, "--no-plots", "--set", "duration_s=0.5", "--set",
                  "expect.feedback.max_force_n.min=1"});
   EXPECT_EQ(r.code, kExitExpectationFailed);
   EXPECT_NE(r.out.find("FAIL  feedback.max_force_n"), std::string::npos) << r.out;

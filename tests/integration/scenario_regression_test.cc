@@ -27,6 +27,7 @@ RunResult RunShipped(const std::string& name, const std::string& out_name = "",
   testing::MujocoWarningGuard guard;
   RunOptions options;
   options.out_dir = OutDir(out_name.empty() ? name : out_name);
+  options.plots = name == "box_press" && out_name.empty();  // one run draws, the rest need not
   const RunResult result = RunScenario(LoadScenario(ScenarioPath(name), overrides), options);
   EXPECT_TRUE(guard.Warnings().empty()) << guard.Warnings().front();
   return result;
@@ -81,6 +82,10 @@ TEST(ScenarioRegressionTest, BoxPressFeelsTheBoxWithinLimits) {
   EXPECT_GT(max_force, 0.5);
   EXPECT_LT(before_contact, 0.05);
   EXPECT_TRUE(r.all_expectations_met);
+  // and the run drew its plots
+  for (const char* plot : {"tracking.png", "tracking_error.png", "force.png", "joints.png"}) {
+    EXPECT_GT(std::filesystem::file_size(r.out_dir + "/plots/" + plot), 1000u) << plot;
+  }
 }
 
 TEST(ScenarioRegressionTest, SameScenarioTwiceGivesAByteIdenticalLog) {
@@ -149,6 +154,7 @@ TEST(ScenarioRegressionTest, AFailedRunLeavesNothingThatLooksComplete) {
   scenario.robot.backend = "hardware";  // no arm attached here: fails after the directory is set up
   RunOptions options;
   options.out_dir = dir;
+  options.plots = false;
   EXPECT_ANY_THROW(RunScenario(scenario, options));
   for (const char* file : {"log.csv", "summary.json", "scenario.resolved.yaml"}) {
     EXPECT_FALSE(std::filesystem::exists(dir + "/" + file)) << file;

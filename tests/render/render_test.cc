@@ -119,6 +119,7 @@ TEST(RenderVideoTest, AOneSecondRunGivesA30FrameH264Video) {
   RunOptions options;
   options.out_dir = ::testing::TempDir() + "/render_video";
   options.render = true;
+  options.plots = false;
   const Scenario scenario =
       LoadScenario(SourceTreeRoot() + "/scenarios/free_motion.yaml", {"duration_s=1.0"});
   const RunResult result = RunScenario(scenario, options);
