@@ -15,6 +15,8 @@
 namespace teleop::app {
 namespace {
 
+constexpr const char* kDefaultTelemetryUrl = "udp://127.0.0.1:9870";
+
 void AddScenarioOptions(CLI::App* command, RunCommandOptions* options) {
   command->add_option("scenario", options->scenario_path, "scenario YAML file")->required();
   command->add_option("--set", options->set,
@@ -48,9 +50,12 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
   run->add_flag("--quiet", options->quiet, "no progress line");
   run->add_flag("--render", options->render, "also write video.mp4 (off-screen, H.264)");
   run->add_flag("--no-plots", options->no_plots, "skip plots/*.png");
+  run->callback([options, run] { options->telemetry_given = run->count("--telemetry") > 0; });
   run->add_option("--telemetry", options->telemetry,
-                  "stream the log columns live as JSON datagrams, PlotJuggler's UDP server "
-                  "format, e.g. udp://127.0.0.1:9870");
+                  "stream the log columns live as JSON datagrams in PlotJuggler's UDP server "
+                  "format; without a value to udp://127.0.0.1:9870")
+      ->expected(0, 1)
+      ->default_str(kDefaultTelemetryUrl);
   run->add_option("--telemetry-every", options->telemetry_every,
                   "one datagram every N ticks (default 10: 100 Hz at 1 kHz)")
       ->check(CLI::Range(1, 1000000));
@@ -87,6 +92,8 @@ int RunRun(const RunCommandOptions& options, bool terminal, std::ostream& out, s
     run.render = options.render;
     run.plots = !options.no_plots;
     run.telemetry_url = options.telemetry;
+    if (options.telemetry_given && run.telemetry_url.empty())
+      run.telemetry_url = kDefaultTelemetryUrl;
     run.telemetry_every = options.telemetry_every;
     const RunResult result = RunScenario(scenario, run);
     out << scenario.name << ": " << Format(scenario.duration_s) << " s simulated at "

@@ -14,11 +14,12 @@ struct RunCommandOptions {
   std::string backend;           ///< "" keeps the scenario's robot.backend
   std::vector<std::string> set;  ///< --set key=value, in order
   bool quiet{false};
-  bool render{false};        ///< --render
-  bool no_plots{false};      ///< --no-plots
-  std::string telemetry;     ///< --telemetry udp://host:port
-  int telemetry_every{10};   ///< --telemetry-every N
-  std::string record_trace;  ///< --record-trace FILE
+  bool render{false};           ///< --render
+  bool no_plots{false};         ///< --no-plots
+  std::string telemetry;        ///< --telemetry udp://host:port
+  bool telemetry_given{false};  ///< --telemetry appeared (maybe without a value)
+  int telemetry_every{10};      ///< --telemetry-every N
+  std::string record_trace;     ///< --record-trace FILE
 };
 
 CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options);
