@@ -6,19 +6,14 @@
 #include <fstream>
 
 #include "tests/support/mujoco_warning_guard.h"
+#include "tests/support/temp_file.h"
 
 namespace teleop::app {
 namespace {
 
-std::string WriteModel(const std::string& name, const std::string& xml) {
-  const std::string path = ::testing::TempDir() + "/" + name;
-  std::ofstream(path) << xml;
-  return path;
-}
-
 TEST(MujocoWorldTest, RestingBoxFeelsItsWeightFromTheFloor) {
   testing::MujocoWarningGuard guard;
-  MujocoWorld world(WriteModel("resting_box.xml", R"(
+  MujocoWorld world(testing::WriteTempFile("resting_box.xml", R"(
     <mujoco>
       <option timestep="0.001"/>
       <worldbody>
@@ -44,7 +39,7 @@ TEST(MujocoWorldTest, RestingBoxFeelsItsWeightFromTheFloor) {
 TEST(MujocoWorldTest, ForceIsEqualAndOppositeOnTheOtherBody) {
   testing::MujocoWarningGuard guard;
   // a free box resting on a fixed box: the force on the lower box from the upper one is −weight
-  MujocoWorld world(WriteModel("stacked.xml", R"(
+  MujocoWorld world(testing::WriteTempFile("stacked.xml", R"(
     <mujoco>
       <option timestep="0.001"/>
       <worldbody>

@@ -5,19 +5,14 @@
 #include <fstream>
 
 #include "tests/support/allocation_counter.h"
+#include "tests/support/temp_file.h"
 
 namespace teleop::app {
 namespace {
 
-std::string WriteTrace(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
-  std::ofstream(path) << text;
-  return path;
-}
-
 std::string ErrorOf(const std::string& text) {
   try {
-    RecordedTrace trace(WriteTrace("bad.csv", text));
+    RecordedTrace trace(testing::WriteTempFile("bad.csv", text));
   } catch (const TraceError& e) {
     return e.what();
   }
@@ -25,8 +20,8 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(RecordedTraceTest, ReplaysRowsWithZeroOrderHold) {
-  RecordedTrace trace(
-      WriteTrace("a.csv", "t,x,y,z,clutch\n0,0.01,0,0,0\n0.001,0.02,0,0,1\n0.002,0.03,0,0,0\n"));
+  RecordedTrace trace(testing::WriteTempFile(
+      "a.csv", "t,x,y,z,clutch\n0,0.01,0,0,0\n0.001,0.02,0,0,1\n0.002,0.03,0,0,0\n"));
   ASSERT_EQ(trace.size(), 3u);
   StylusSample s;
   EXPECT_TRUE(trace.Read(0.0, &s));
@@ -46,7 +41,8 @@ TEST(RecordedTraceTest, ReplaysRowsWithZeroOrderHold) {
 }
 
 TEST(RecordedTraceTest, JointAnglesGoThroughTouchKinematics) {
-  RecordedTrace trace(WriteTrace("b.csv", "theta1,theta2,theta3,t\n0,1.5707963267948966,0,0\n"));
+  RecordedTrace trace(
+      testing::WriteTempFile("b.csv", "theta1,theta2,theta3,t\n0,1.5707963267948966,0,0\n"));
   StylusSample s;
   ASSERT_TRUE(trace.Read(0.0, &s));
   // upper arm vertical: (0, l1, −l1) with l1 = 0.134 (touch_kinematics_test)
@@ -56,7 +52,7 @@ TEST(RecordedTraceTest, JointAnglesGoThroughTouchKinematics) {
 }
 
 TEST(RecordedTraceTest, OrientationFromQuaternion) {
-  RecordedTrace trace(WriteTrace(
+  RecordedTrace trace(testing::WriteTempFile(
       "c.csv", "t,x,y,z,qw,qx,qy,qz\n0,0,0,0,0.7071067811865476,0,0.7071067811865476,0\n"));
   StylusSample s;
   trace.Read(0, &s);
@@ -83,7 +79,7 @@ TEST(RecordedTraceTest, BadFilesNameTheLineAndColumn) {
 }
 
 TEST(RecordedTraceTest, ReadDoesNotAllocate) {
-  RecordedTrace trace(WriteTrace("d.csv", "t,x,y,z\n0,0,0,0\n0.5,1,1,1\n1,2,2,2\n"));
+  RecordedTrace trace(testing::WriteTempFile("d.csv", "t,x,y,z\n0,0,0,0\n0.5,1,1,1\n1,2,2,2\n"));
   StylusSample s;
   testing::AllocationCounter counter;
   for (int k = 0; k <= 1000; ++k) trace.Read(1e-3 * k, &s);

@@ -5,18 +5,14 @@
 
 #include <fstream>
 
+#include "tests/support/temp_file.h"
+
 namespace teleop::app {
 namespace {
 
-std::string WriteScenario(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
-  std::ofstream(path) << text;
-  return path;
-}
-
 std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
   try {
-    LoadScenario(WriteScenario("bad.yaml", text), overrides);
+    LoadScenario(testing::WriteTempFile("bad.yaml", text), overrides);
   } catch (const ScenarioError& e) {
     const std::string what = e.what();
     return what.substr(what.find("bad.yaml"));
@@ -25,7 +21,7 @@ std::string ErrorOf(const std::string& text, const std::vector<std::string>& ove
 }
 
 TEST(ScenarioLoaderTest, EmptyFileGivesTheDefaults) {
-  const Scenario s = LoadScenario(WriteScenario("defaults.yaml", "{}\n"));
+  const Scenario s = LoadScenario(testing::WriteTempFile("defaults.yaml", "{}\n"));
   EXPECT_EQ(s.name, "defaults");  // from the file name
   EXPECT_EQ(s.rates.haptic_hz, 1000.0);
   EXPECT_EQ(s.rates.command_hz, 40.0);
@@ -36,7 +32,7 @@ TEST(ScenarioLoaderTest, EmptyFileGivesTheDefaults) {
 }
 
 TEST(ScenarioLoaderTest, ReadsNestedValues) {
-  const Scenario s = LoadScenario(WriteScenario("press.yaml", R"(
+  const Scenario s = LoadScenario(testing::WriteTempFile("press.yaml", R"(
 name: box_press
 duration_s: 6
 master:
@@ -90,12 +86,12 @@ TEST(ScenarioLoaderTest, BadInputNamesFileLineColumnAndKey) {
 
 TEST(ScenarioLoaderTest, OverridesWinAndAreNamedInErrors) {
   const Scenario s =
-      LoadScenario(WriteScenario("o.yaml", "haptics: {stiffness_n_per_m: 100}\n"),
+      LoadScenario(testing::WriteTempFile("o.yaml", "haptics: {stiffness_n_per_m: 100}\n"),
                    {"haptics.stiffness_n_per_m=400", "mapping.offset_m=[0.3,0,0.25]"});
   EXPECT_EQ(s.haptics.coupling.stiffness_n_per_m, 400.0);
   EXPECT_EQ(s.mapping.params.p_BD_m.z(), 0.25);
   try {
-    LoadScenario(WriteScenario("o.yaml", "{}\n"), {"haptics.deadband_m=-1"});
+    LoadScenario(testing::WriteTempFile("o.yaml", "{}\n"), {"haptics.deadband_m=-1"});
     FAIL();
   } catch (const ScenarioError& e) {
     EXPECT_EQ(
@@ -105,13 +101,13 @@ TEST(ScenarioLoaderTest, OverridesWinAndAreNamedInErrors) {
 }
 
 TEST(ScenarioLoaderTest, ResolvedYamlLoadsBackToTheSameScenario) {
-  const Scenario s = LoadScenario(WriteScenario("r.yaml", R"(
+  const Scenario s = LoadScenario(testing::WriteTempFile("r.yaml", R"(
 master: {synthetic: {kind: circle, radius_m: 0.02}}
 mapping: {rotation: matrix, matrix: [[0, 0, -1], [-1, 0, 0], [0, 1, 0]]}
 expect: {real_time_factor: {min: 20}}
 )"));
   const std::string resolved = ResolvedYaml(s);
-  const Scenario back = LoadScenario(WriteScenario("r2.yaml", resolved));
+  const Scenario back = LoadScenario(testing::WriteTempFile("r2.yaml", resolved));
   EXPECT_EQ(ResolvedYaml(back).substr(resolved.find("rates")),
             resolved.substr(resolved.find("rates")));
   EXPECT_EQ(back.master.synthetic.kind, TraceKind::kCircle);

@@ -12,15 +12,10 @@
 #include "app/scenario/scenario_loader.h"
 #include "app/sim/mujoco_handles.h"
 #include "tests/support/mujoco_warning_guard.h"
+#include "tests/support/temp_file.h"
 
 namespace teleop::app {
 namespace {
-
-std::string WriteModel(const std::string& name, const std::string& xml) {
-  const std::string path = ::testing::TempDir() + "/" + name;
-  std::ofstream(path) << xml;
-  return path;
-}
 
 // a red slab above the horizon and a green one below it, seen straight on
 constexpr const char* kTwoColours = R"(
@@ -58,7 +53,7 @@ class RenderTest : public ::testing::Test {
 };
 
 TEST_F(RenderTest, WhatIsUpInTheSceneIsInTheTopRowsOfTheImage) {
-  const MjModelPtr model = LoadMjcf(WriteModel("two_colours.xml", kTwoColours));
+  const MjModelPtr model = LoadMjcf(testing::WriteTempFile("two_colours.xml", kTwoColours));
   const MjDataPtr data = MakeData(*model);
   mj_forward(model.get(), data.get());
   RecorderSpec spec;
@@ -80,7 +75,7 @@ TEST_F(RenderTest, WhatIsUpInTheSceneIsInTheTopRowsOfTheImage) {
 }
 
 TEST_F(RenderTest, ALargerFrameThanTheModelDeclaresIsAnError) {
-  const MjModelPtr model = LoadMjcf(WriteModel("two_colours.xml", kTwoColours));
+  const MjModelPtr model = LoadMjcf(testing::WriteTempFile("two_colours.xml", kTwoColours));
   RecorderSpec spec;
   spec.width = 128;  // the model declares 64x48
   spec.height = 48;
@@ -93,7 +88,7 @@ TEST_F(RenderTest, ALargerFrameThanTheModelDeclaresIsAnError) {
 }
 
 TEST_F(RenderTest, AnUnknownCameraIsAnError) {
-  const MjModelPtr model = LoadMjcf(WriteModel("two_colours.xml", kTwoColours));
+  const MjModelPtr model = LoadMjcf(testing::WriteTempFile("two_colours.xml", kTwoColours));
   RecorderSpec spec;
   spec.width = 64;
   spec.height = 48;
