@@ -26,9 +26,9 @@ constexpr const char* kOutputs[] = {"log.csv", "summary.json", "scenario.resolve
                                     "video.mp4"};
 
 // the figures of one run, without writing anything but the log (when given)
-Figures Simulate(const Scenario& scenario, CsvLogWriter* log, CsvLogWriter* trace,
-                 const std::string& video_path, UdpTelemetry* telemetry, std::ostream* progress) {
-  const SerialChain chain = LoadUrdfChain(scenario.robot.urdf);
+Figures Simulate(const Scenario& scenario, const SerialChain& chain, CsvLogWriter* log,
+                 CsvLogWriter* trace, const std::string& video_path, UdpTelemetry* telemetry,
+                 std::ostream* progress) {
   RunRig rig = MakeRunRig(scenario, chain);
   TeleopPipeline pipeline(MakePipelineConfig(scenario, rig.servo_stiffness_n_m_per_rad,
                                              rig.servo_damping_n_m_s_per_rad),
@@ -213,15 +213,15 @@ PipelineConfig MakePipelineConfig(const Scenario& s, const JointVector& servo_st
 
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   RunResult result;
+  const SerialChain chain = LoadUrdfChain(scenario.robot.urdf);
   result.out_dir =
       options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + scenario.name : options.out_dir;
   // live telemetry: checked before anything is written
   std::unique_ptr<UdpTelemetry> telemetry;
   if (!options.telemetry_url.empty()) {
     try {
-      telemetry = std::make_unique<UdpTelemetry>(
-          options.telemetry_url, TickLog(LoadUrdfChain(scenario.robot.urdf)).columns(),
-          options.telemetry_every);
+      telemetry = std::make_unique<UdpTelemetry>(options.telemetry_url, TickLog(chain).columns(),
+                                                 options.telemetry_every);
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(std::string("--telemetry: ") + e.what());
     }
@@ -233,8 +233,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     for (const std::string& name : PlotFileNames()) {
       std::filesystem::remove(result.out_dir + "/plots/" + name);
     }
-    log = std::make_unique<CsvLogWriter>(result.out_dir + "/log.csv",
-                                         TickLog(LoadUrdfChain(scenario.robot.urdf)).columns());
+    log = std::make_unique<CsvLogWriter>(result.out_dir + "/log.csv", TickLog(chain).columns());
   }
   std::unique_ptr<CsvLogWriter> trace;
   if (!options.trace_path.empty()) {
@@ -244,8 +243,8 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   const bool render = options.render || scenario.render.enabled;
   const std::string video_path =
       render && options.write_outputs ? result.out_dir + "/video.mp4" : std::string();
-  result.figures =
-      Simulate(scenario, log.get(), trace.get(), video_path, telemetry.get(), options.progress);
+  result.figures = Simulate(scenario, chain, log.get(), trace.get(), video_path, telemetry.get(),
+                            options.progress);
   if (telemetry) {
     result.figures.push_back({"telemetry.sent", static_cast<double>(telemetry->sent())});
     result.figures.push_back({"telemetry.dropped", static_cast<double>(telemetry->dropped())});
@@ -257,8 +256,8 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     overrides.insert(overrides.end(), variant.set.begin(), variant.set.end());
     Scenario changed = LoadScenario(scenario.source_path, overrides);
     changed.variants.clear();
-    result.variants.emplace_back(variant.name,
-                                 Simulate(changed, nullptr, nullptr, "", nullptr, nullptr));
+    result.variants.emplace_back(variant.name, Simulate(changed, LoadUrdfChain(changed.robot.urdf),
+                                                        nullptr, nullptr, "", nullptr, nullptr));
   }
 
   for (const Expectation& e : scenario.expect) {
@@ -274,7 +273,6 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     WriteFileAtomically(result.out_dir + "/scenario.resolved.yaml", ResolvedYaml(scenario));
     WriteFileAtomically(result.out_dir + "/summary.json", SummaryJson(scenario, result));
     if (options.plots) {
-      const SerialChain chain = LoadUrdfChain(scenario.robot.urdf);
       PlotSpec spec;
       spec.deadband_m = scenario.haptics.coupling.deadband_m;
       spec.max_force_n = scenario.haptics.coupling.max_force_n;
