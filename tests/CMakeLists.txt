@@ -21,6 +21,7 @@ target_link_libraries(teleop_kdl_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdo
 add_executable(core_tests
   core/frame_mapping_test.cc
   core/gravity_test.cc
+  core/static_derivatives_test.cc
   core/operator_hand_test.cc
   core/one_euro_filter_test.cc
   core/haptic_device_spec_test.cc
