@@ -45,6 +45,7 @@ gtest_discover_tests(core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 add_executable(app_tests
   app/cli_test.cc
   app/gravity_mujoco_test.cc
+  app/static_derivatives_mujoco_test.cc
   app/filter_command_test.cc
   app/kdl_agreement_test.cc
   app/model_agreement_test.cc
