@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <sstream>
 #include <vector>
 
 #include "app/model/source_tree.h"
@@ -105,7 +106,9 @@ TEST_F(StaticDerivativesMujocoTest, GravityJacobianMatchesDifferencesOfMujocoRne
                                                          << G << "\n\n"
                                                          << numeric;
   }
-  RecordProperty("worst_abs_error_n_m_per_rad", std::to_string(worst));
+  std::ostringstream worst_text;
+  worst_text << std::scientific << worst;
+  RecordProperty("worst_abs_error_n_m_per_rad", worst_text.str());
   EXPECT_TRUE(guard_.Warnings(data_.get()).empty());
 }
 

@@ -33,3 +33,7 @@ endif()
 # one live-telemetry datagram of the full log row:  build/tests/bench/telemetry_bench
 add_executable(telemetry_bench telemetry_bench.cc)
 target_link_libraries(telemetry_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+
+# g, G = dg/dq and K_F, the static terms of a SEIKO tick:  build/tests/bench/gravity_bench
+add_executable(gravity_bench gravity_bench.cc)
+target_link_libraries(gravity_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
