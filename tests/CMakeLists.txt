@@ -21,6 +21,7 @@ target_link_libraries(teleop_kdl_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdo
 add_executable(core_tests
   core/frame_mapping_test.cc
   core/gravity_test.cc
+  core/static_derivatives_test.cc
   core/operator_hand_test.cc
   core/one_euro_filter_test.cc
   core/haptic_device_spec_test.cc
@@ -44,6 +45,7 @@ gtest_discover_tests(core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 add_executable(app_tests
   app/cli_test.cc
   app/gravity_mujoco_test.cc
+  app/static_derivatives_mujoco_test.cc
   app/filter_command_test.cc
   app/kdl_agreement_test.cc
   app/model_agreement_test.cc
