@@ -26,6 +26,7 @@ add_executable(core_tests
   core/haptic_device_spec_test.cc
   core/passivity_observer_test.cc
   core/damped_least_squares_test.cc
+  core/dense_qp_test.cc
   core/resolved_rate_ik_test.cc
   core/rotation_log_test.cc
   core/pipeline_test.cc
