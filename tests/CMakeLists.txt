@@ -58,6 +58,7 @@ add_executable(app_tests
   app/scenario_loader_test.cc
   app/resolved_rate_ik_kdl_test.cc
   app/scene_test.cc
+  app/seiko_ik_test.cc
   app/stylus_sources_test.cc
   app/udp_telemetry_test.cc
   app/urdf_chain_loader_test.cc

@@ -37,3 +37,7 @@ target_link_libraries(telemetry_bench PRIVATE teleop_app benchmark::benchmark te
 # g, G = dg/dq and K_F, the static terms of a SEIKO tick:  build/tests/bench/gravity_bench
 add_executable(gravity_bench gravity_bench.cc)
 target_link_libraries(gravity_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+
+# one SEIKO step (issue bar: median <= 25 us):  build/tests/bench/seiko_bench
+add_executable(seiko_bench seiko_bench.cc)
+target_link_libraries(seiko_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
