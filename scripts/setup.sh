@@ -15,8 +15,8 @@ packages=(
   libosmesa6-dev ffmpeg
   # the run's plots (app/report/plots): gnuplot 5.4 with the pngcairo terminal, no X11
   gnuplot-nox
-  # tests and benchmarks (KDL is the speed and correctness reference)
-  libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
+  # tests and benchmarks (KDL is the speed and correctness reference; Ipopt the QP solver's)
+  libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev coinor-libipopt-dev
 )
 
 missing=()

@@ -17,6 +17,14 @@ target_include_directories(teleop_kdl_support PUBLIC ${PROJECT_SOURCE_DIR} ${oro
 target_link_libraries(teleop_kdl_support PUBLIC ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}
   teleop_core PRIVATE teleop_warnings)
 
+# Ipopt, the test-only oracle for the QP solver (Debian coinor-libipopt-dev)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+add_library(teleop_ipopt_support STATIC support/ipopt_qp.cc)
+target_include_directories(teleop_ipopt_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(teleop_ipopt_support PUBLIC teleop_core PRIVATE PkgConfig::IPOPT
+  teleop_warnings)
+
 # core: pure unit tests, no MuJoCo
 add_executable(core_tests
   core/frame_mapping_test.cc
@@ -51,6 +59,7 @@ add_executable(app_tests
   app/mujoco_robot_test.cc
   app/mujoco_world_test.cc
   app/plots_test.cc
+  app/qp_ipopt_test.cc
   app/recorded_trace_test.cc
   app/report_test.cc
   app/scenario_loader_test.cc
@@ -63,7 +72,7 @@ add_executable(app_tests
 )
 target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(app_tests PRIVATE teleop_app teleop_test_support teleop_kdl_support
-  GTest::gtest_main teleop_warnings)
+  teleop_ipopt_support GTest::gtest_main teleop_warnings)
 gtest_discover_tests(app_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 
 # integration: the shipped scenarios run headless, judged on summary and log

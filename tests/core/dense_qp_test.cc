@@ -10,50 +10,22 @@
 #include <stdexcept>
 
 #include "tests/support/allocation_counter.h"
+#include "tests/support/random_qp.h"
 
 namespace teleop {
 namespace {
 
+using testing::OwnedQp;
+using testing::RandomSeikoQp;
+
 // SEIKO's point-contact QP (algorithms.md §1.5): 9 variables, 3 equalities, 36 inequalities
-constexpr int kSeikoN = 9;
-constexpr int kSeikoEq = 3;
-constexpr int kSeikoIn = 36;
+constexpr int kSeikoN = testing::kSeikoQpN;
+constexpr int kSeikoEq = testing::kSeikoQpEq;
+constexpr int kSeikoIn = testing::kSeikoQpIn;
 constexpr double kKktTolerance = 1e-9;
-
-// a QP that owns its data; problem() views it
-struct OwnedQp {
-  Eigen::MatrixXd H;
-  Eigen::VectorXd c;
-  Eigen::MatrixXd A_eq;
-  Eigen::VectorXd b_eq;
-  Eigen::MatrixXd A_in;
-  Eigen::VectorXd b_in;
-
-  explicit OwnedQp(int n) : H(n, n), c(n), A_eq(0, n), b_eq(0), A_in(0, n), b_in(0) {}
-  QpProblem problem() const { return {H, c, A_eq, b_eq, A_in, b_in}; }
-};
 
 QpKktResidual Kkt(const DenseQpSolver& solver, const QpProblem& p, const Eigen::VectorXd& x) {
   return QpKktResiduals(p, x, solver.equality_multipliers(), solver.inequality_multipliers());
-}
-
-// Random strictly convex QP of SEIKO's size, feasible by construction (x0 satisfies every
-// constraint; about a third of the inequalities pass through x0 with zero slack).
-OwnedQp RandomSeikoQp(std::mt19937_64& rng) {
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  OwnedQp qp(kSeikoN);
-  const Eigen::MatrixXd M = Eigen::MatrixXd::NullaryExpr(12, kSeikoN, [&] { return normal(rng); });
-  qp.H = M.transpose() * M + 0.1 * Eigen::MatrixXd::Identity(kSeikoN, kSeikoN);
-  qp.c = Eigen::VectorXd::NullaryExpr(kSeikoN, [&] { return 10.0 * normal(rng); });
-  qp.A_eq = Eigen::MatrixXd::NullaryExpr(kSeikoEq, kSeikoN, [&] { return normal(rng); });
-  qp.A_in = Eigen::MatrixXd::NullaryExpr(kSeikoIn, kSeikoN, [&] { return normal(rng); });
-  const Eigen::VectorXd x0 = Eigen::VectorXd::NullaryExpr(kSeikoN, [&] { return normal(rng); });
-  Eigen::VectorXd slack(kSeikoIn);
-  for (int i = 0; i < kSeikoIn; ++i) slack(i) = uniform(rng) < 1.0 / 3.0 ? 0.0 : uniform(rng);
-  qp.b_eq = qp.A_eq * x0;
-  qp.b_in = qp.A_in * x0 - slack;
-  return qp;
 }
 
 class DenseQpTest : public ::testing::Test {
