@@ -33,3 +33,8 @@ endif()
 # one live-telemetry datagram of the full log row:  build/tests/bench/telemetry_bench
 add_executable(telemetry_bench telemetry_bench.cc)
 target_link_libraries(telemetry_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+
+# one SEIKO-sized QP (9 vars, 3 eq, 36 ineq): ours vs Ipopt:  build/tests/bench/qp_bench
+add_executable(qp_bench qp_bench.cc)
+target_link_libraries(qp_bench PRIVATE teleop_core teleop_ipopt_support benchmark::benchmark
+  teleop_warnings)
