@@ -15,8 +15,10 @@ packages=(
   libosmesa6-dev ffmpeg
   # the run's plots (app/report/plots): gnuplot 5.4 with the pngcairo terminal, no X11
   gnuplot-nox
-  # tests and benchmarks (KDL is the speed and correctness reference; Ipopt the QP solver's)
-  libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev coinor-libipopt-dev
+  # tests and benchmarks (KDL is the speed and correctness reference; Ipopt the QP solver's,
+  # whose pkg-config links -llapack -lblas without depending on their dev packages)
+  libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
+  coinor-libipopt-dev liblapack-dev libblas-dev
 )
 
 missing=()
