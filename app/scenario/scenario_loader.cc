@@ -41,8 +41,8 @@ void VisitFields(V& v, RatesConfig* p) {
 template <class V>
 void VisitFields(V& v, RobotConfig* p) {
   v.Choice("backend", &p->backend, {"sim", "hardware"});
-  v.String("model", &p->model);
-  v.String("urdf", &p->urdf);
+  v.File("model", &p->model);
+  v.File("urdf", &p->urdf);
   v.String("port", &p->port);
   v.Vector6("q_initial", &p->q_initial, Range::Closed(-M_PI, M_PI));
   v.Number("settle_s", &p->settle_s, Range::Closed(0, 60));
@@ -93,7 +93,7 @@ void VisitFields(V& v, MasterConfig* p) {
     VisitFields(s, &p->synthetic);
     s.Unsigned("seed", &p->synthetic.seed);
   });
-  v.Section("recorded", [&](V& s) { s.String("file", &p->recorded_file); });
+  v.Section("recorded", [&](V& s) { s.File("file", &p->recorded_file); });
   v.Section("operator", [&](V& s) {
     s.Bool("enabled", &p->operator_enabled);
     VisitFields(s, &p->operator_hand);
@@ -195,17 +195,6 @@ void VisitFields(V& v, Scenario* s) {
 
 // ---- checks across fields, after reading ----
 
-std::string ResolvePath(const std::string& scenario_path, const std::string& path) {
-  if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
-  return (std::filesystem::path(scenario_path).parent_path() / path).lexically_normal().string();
-}
-
-void RequireFile(const std::string& file, const std::string& key, const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) {
-    throw ScenarioError(file + ": " + key + ": no such file '" + path + "'");
-  }
-}
-
 void Check(const std::string& file, const std::string& section, const std::string& error) {
   if (!error.empty()) throw ScenarioError(file + ": " + section + ": " + error);
 }
@@ -230,19 +219,14 @@ void CheckScenario(const std::string& file, Scenario* s) {
                         s->name + "'");
   }
   // files: defaults from the source tree, the rest relative to the scenario
-  s->robot.model =
-      s->robot.model.empty() ? DefaultSceneModelPath() : ResolvePath(file, s->robot.model);
-  s->robot.urdf = s->robot.urdf.empty() ? DefaultUrdfPath() : ResolvePath(file, s->robot.urdf);
-  RequireFile(file, "robot.model", s->robot.model);
-  RequireFile(file, "robot.urdf", s->robot.urdf);
+  if (s->robot.model.empty()) s->robot.model = DefaultSceneModelPath();
+  if (s->robot.urdf.empty()) s->robot.urdf = DefaultUrdfPath();
   if (s->master.source == "recorded") {
     if (s->master.recorded_file.empty()) {
       throw ScenarioError(file +
                           ": master.recorded.file: expected the trace file for source: "
                           "recorded");
     }
-    s->master.recorded_file = ResolvePath(file, s->master.recorded_file);
-    RequireFile(file, "master.recorded.file", s->master.recorded_file);
   }
   if (s->mapping.rotation != "matrix")
     s->mapping.params.R_BD = *RotationPreset(s->mapping.rotation);

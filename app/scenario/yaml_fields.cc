@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 
 #include "app/report/csv_log_writer.h"
 
@@ -149,6 +150,19 @@ void YamlReader::String(const char* key, std::string* value) {
   if (!n) return;
   if (!n.IsScalar()) Fail(key, "expected a string");
   *value = n.Scalar();
+}
+
+void YamlReader::File(const char* key, std::string* value) {
+  std::string path;
+  String(key, &path);
+  if (path.empty()) return;
+  std::filesystem::path resolved(path);
+  if (resolved.is_relative()) resolved = std::filesystem::path(file_).parent_path() / resolved;
+  resolved = resolved.lexically_normal();
+  if (!std::filesystem::is_regular_file(resolved)) {
+    Fail(key, "expected an existing file, no such file '" + resolved.string() + "'");
+  }
+  *value = resolved.string();
 }
 
 void YamlReader::Choice(const char* key, std::string* value,

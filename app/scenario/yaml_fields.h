@@ -57,6 +57,9 @@ class YamlReader {
   void Unsigned(const char* key, unsigned* value);
   void Bool(const char* key, bool* value);
   void String(const char* key, std::string* value);
+  /// A path to an existing file, relative to the directory of the file being read; stored
+  /// resolved. A missing file fails at the key's position.
+  void File(const char* key, std::string* value);
   /// A string that must be one of `choices`.
   void Choice(const char* key, std::string* value, const std::vector<std::string>& choices);
   void Vector3(const char* key, Eigen::Vector3d* value, Range range = Range::Any());
@@ -99,6 +102,7 @@ class YamlWriter {
   void Unsigned(const char* key, unsigned* value);
   void Bool(const char* key, bool* value);
   void String(const char* key, std::string* value);
+  void File(const char* key, std::string* value) { String(key, value); }
   void Choice(const char* key, std::string* value, const std::vector<std::string>&);
   void Vector3(const char* key, Eigen::Vector3d* value, Range = Range::Any());
   void Vector6(const char* key, Eigen::Matrix<double, 6, 1>* value, Range = Range::Any());

@@ -69,8 +69,10 @@ TEST(ScenarioLoaderTest, BadInputNamesFileLineColumnAndKey) {
             "'keyboard'");
   EXPECT_EQ(ErrorOf("mapping: {offset_m: [0, 0]}\n"),
             "bad.yaml:1:21: mapping.offset_m: expected a list of 3 numbers");
-  EXPECT_EQ(ErrorOf("master: {source: recorded, recorded: {file: nowhere.csv}}\n").substr(0, 45),
-            "bad.yaml: master.recorded.file: no such file ");
+  EXPECT_EQ(ErrorOf("master: {source: recorded, recorded: {file: nowhere.csv}}\n").substr(0, 79),
+            "bad.yaml:1:45: master.recorded.file: expected an existing file, no such file '/");
+  EXPECT_EQ(ErrorOf("robot: {model: no/scene.xml}\n").substr(0, 67),
+            "bad.yaml:1:16: robot.model: expected an existing file, no such file");
   EXPECT_EQ(ErrorOf("rates: {haptic_hz: 1000, physics_dt_s: 0.0015}\n").substr(0, 60),
             "bad.yaml: rates: the haptic period 1/haptic_hz must be a who");
   EXPECT_EQ(ErrorOf("expect: {feedback.bogus: {max: 1}}\n").substr(0, 60),
