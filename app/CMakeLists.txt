@@ -3,6 +3,7 @@ add_library(teleop_app STATIC
   cli/cli.cc
   cli/filter_command.cc
   cli/run_command.cc
+  cli/seiko_command.cc
   io/time_series_csv.cc
   sources/faulty_link.cc
   sources/recorded_trace.cc

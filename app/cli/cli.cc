@@ -5,6 +5,7 @@
 #include "app/cli/filter_command.h"
 #include "app/cli/fk_command.h"
 #include "app/cli/run_command.h"
+#include "app/cli/seiko_command.h"
 
 namespace teleop::app {
 
@@ -22,6 +23,8 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   CLI::App* filter = AddFilterCommand(&app, &filter_options);
   RunCommandOptions run_options;
   CLI::App* run = AddRunCommand(&app, &run_options);
+  SeikoOptions seiko_options;
+  CLI::App* seiko = AddSeikoCommand(&app, &seiko_options);
   RunCommandOptions validate_options;
   CLI::App* validate = AddValidateCommand(&app, &validate_options);
 
@@ -47,6 +50,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   if (*filter) return RunFilter(filter_options, out, err);
   if (*run) return RunRun(run_options, out_is_terminal, out, err);
   if (*validate) return RunValidate(validate_options, out, err);
+  if (*seiko) return RunSeiko(seiko_options, out, err);
   return kExitBadInput;  // unreachable: require_subcommand(1)
 }
 

@@ -9,6 +9,9 @@
 #include <vector>
 
 #include "app/model/source_tree.h"
+#include "app/model/urdf_chain_loader.h"
+#include "core/dynamics/gravity.h"
+#include "core/dynamics/static_derivatives.h"
 #include "tests/support/run_cli.h"
 
 namespace teleop::app {
@@ -125,6 +128,58 @@ TEST(CliRunTest, RunExitCodes) {
   EXPECT_EQ(r.code, kExitDeviceError);
   EXPECT_NE(r.err.find("/dev/ttyDXL"), std::string::npos) << r.err;
   EXPECT_EQ(RunTeleop({"run", scenario, "--backend", "warp"}).code, kExitBadInput);
+}
+
+}  // namespace
+}  // namespace teleop::app
+
+namespace teleop::app {
+namespace {
+
+std::vector<double> Numbers(const std::string& text, const std::string& label) {
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string name;
+    words >> name;
+    if (name != label) continue;
+    std::vector<double> v;
+    for (double x; words >> x;) v.push_back(x);
+    return v;
+  }
+  return {};
+}
+
+TEST(CliSeikoTest, SolvesAStaticPressAndTheTorquesBalanceIt) {
+  const CliResult r = RunTeleop({"seiko", "--contact", "0.4", "0", "0.1", "--force", "5"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  const std::vector<double> q = Numbers(r.out, "q"), tau = Numbers(r.out, "tau"),
+                            lambda = Numbers(r.out, "lambda"),
+                            residual = Numbers(r.out, "residual");
+  ASSERT_EQ(q.size(), 6u);
+  ASSERT_EQ(tau.size(), 6u);
+  ASSERT_EQ(lambda.size(), 3u);
+  EXPECT_NEAR(lambda[2], 5.0, 1e-3);  // the box pushes the tool up by 5 N
+  EXPECT_LT(residual.at(0), 1e-6);
+  // independently: the printed torques hold gravity and the 5 N push at the printed pose
+  const SerialChain chain = LoadUrdfChain(DefaultUrdfPath());
+  const JointVector qv(q.data());
+  EXPECT_LT((chain.Forward(qv).translation() - Eigen::Vector3d(0.4, 0, 0.1)).norm(), 1e-4);
+  const JointVector expected =
+      GravityTorques(chain, qv) - ContactTorques(chain, qv, Eigen::Vector3d::Zero(),
+                                                 Eigen::Vector3d(lambda[0], lambda[1], lambda[2]));
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(tau[i], expected[i], 1e-5) << i;  // 6 printed decimals
+}
+
+TEST(CliSeikoTest, BadOrImpossibleRequests) {
+  EXPECT_EQ(RunTeleop({"seiko", "--force", "-1"}).code, kExitBadInput);
+  EXPECT_EQ(RunTeleop({"seiko", "--force", "50"}).code, kExitBadInput);  // above 20 N
+  EXPECT_EQ(RunTeleop({"seiko", "--contact", "0", "0"}).code, kExitBadInput);
+  EXPECT_EQ(RunTeleop({"seiko", "--contact", "5", "0", "0"}).code, kExitBadInput);
+  const CliResult far = RunTeleop({"seiko", "--contact", "0.9", "0", "0.1"});
+  EXPECT_EQ(far.code, kExitExpectationFailed);
+  EXPECT_NE(far.err.find("cannot reach"), std::string::npos) << far.err;
 }
 
 }  // namespace
