@@ -5,31 +5,17 @@
 
 #include <vector>
 
-#include "app/model/source_tree.h"
-#include "app/model/urdf_chain_loader.h"
 #include "core/dynamics/static_derivatives.h"
-#include "tests/support/vx300s_reference.h"
+#include "tests/bench/shipped_chain.h"
 
 namespace teleop {
 namespace {
 
-constexpr int kNumConfigs = 1024;
+using bench::kNumConfigs;
 const Eigen::Vector3d kContactPoint_E(0.0, 0.0, -0.01);
 const Eigen::Vector3d kContactForce_B(0.5, -0.3, 6.0);
-
-const SerialChain& Chain() {
-  static const SerialChain chain = app::LoadUrdfChain(app::DefaultUrdfPath());
-  return chain;
-}
-const std::vector<JointVector>& Configs() {
-  static const std::vector<JointVector> configs = [] {
-    testing::RandomConfigurations random(Chain(), 1);
-    std::vector<JointVector> q(kNumConfigs);
-    for (auto& v : q) v = random.Next();
-    return q;
-  }();
-  return configs;
-}
+const SerialChain& Chain() { return bench::ShippedChain(); }
+const std::vector<JointVector>& Configs() { return bench::SeededConfigurations(); }
 
 void BM_GravityTorques(benchmark::State& state) {
   const auto& q = Configs();

@@ -18,11 +18,8 @@
 #include <random>
 #include <vector>
 
-#include "app/model/source_tree.h"
-#include "app/model/urdf_chain_loader.h"
 #include "core/ik/resolved_rate_ik.h"
-#include "tests/support/kdl_chain_from_urdf.h"
-#include "tests/support/vx300s_reference.h"
+#include "tests/bench/shipped_chain.h"
 
 namespace teleop {
 namespace {
@@ -30,15 +27,8 @@ namespace {
 constexpr int kNumCases = 1024;
 constexpr double kLambda = 0.02;
 constexpr double kEps = 0.05;
-
-const SerialChain& Chain() {
-  static const SerialChain chain = app::LoadUrdfChain(app::DefaultUrdfPath());
-  return chain;
-}
-const KDL::Chain& KdlChain() {
-  static const KDL::Chain chain = testing::KdlChainFromUrdf(app::DefaultUrdfPath());
-  return chain;
-}
+const SerialChain& Chain() { return bench::ShippedChain(); }
+const KDL::Chain& KdlChain() { return bench::ShippedKdlChain(); }
 
 struct Case {
   JointVector q;

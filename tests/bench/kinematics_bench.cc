@@ -6,33 +6,15 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 
-#include "app/model/source_tree.h"
-#include "app/model/urdf_chain_loader.h"
-#include "tests/support/kdl_chain_from_urdf.h"
-#include "tests/support/vx300s_reference.h"
+#include "tests/bench/shipped_chain.h"
 
 namespace teleop {
 namespace {
 
-constexpr int kNumConfigs = 1024;
-
-const SerialChain& Chain() {
-  static const SerialChain chain = app::LoadUrdfChain(app::DefaultUrdfPath());
-  return chain;
-}
-const KDL::Chain& KdlChain() {
-  static const KDL::Chain chain = testing::KdlChainFromUrdf(app::DefaultUrdfPath());
-  return chain;
-}
-const std::vector<JointVector>& Configs() {
-  static const std::vector<JointVector> configs = [] {
-    testing::RandomConfigurations random(Chain(), 1);
-    std::vector<JointVector> q(kNumConfigs);
-    for (auto& v : q) v = random.Next();
-    return q;
-  }();
-  return configs;
-}
+using bench::kNumConfigs;
+const SerialChain& Chain() { return bench::ShippedChain(); }
+const KDL::Chain& KdlChain() { return bench::ShippedKdlChain(); }
+const std::vector<JointVector>& Configs() { return bench::SeededConfigurations(); }
 
 void BM_OursForward(benchmark::State& state) {
   const auto& q = Configs();
