@@ -20,6 +20,7 @@ add_library(teleop_app STATIC
   run/run_rig.cc
   run/scenario_runner.cc
   run/tick_log.cc
+  run/wall_clock_pacer.cc
   scenario/scenario_loader.cc
   scenario/yaml_fields.cc
   sim/mujoco_handles.cc

@@ -71,6 +71,7 @@ add_executable(app_tests
   app/stylus_sources_test.cc
   app/udp_telemetry_test.cc
   app/urdf_chain_loader_test.cc
+  app/wall_clock_pacer_test.cc
   app/yaml_fields_test.cc
 )
 target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})

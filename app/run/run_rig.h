@@ -5,8 +5,8 @@
 
 #include <functional>
 #include <memory>
-#include <stdexcept>
 
+#include "app/hardware/device_error.h"
 #include "app/scenario/scenario.h"
 #include "app/sim/mujoco_world.h"
 #include "core/haptics/haptic_device.h"
@@ -15,12 +15,6 @@
 #include "core/robot_backend.h"
 
 namespace teleop::app {
-
-/// A device or port that is missing or failed (exit code 3). The message names it.
-class DeviceError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct RunRig {
   std::unique_ptr<MujocoWorld> world;  ///< simulation only
