@@ -22,22 +22,31 @@ using testing::kSeikoQpN;
 using testing::OwnedQp;
 using testing::RandomSeikoQp;
 
-TEST(QpIpoptTest, MinimizersAgreeWithIpoptOnRandomSeikoSizedQps) {
-  // 200, not the 10,000 first planned: one Ipopt solve takes about 20 ms on this machine (15
-  // interior-point iterations; Ipopt 3.11 times every task with getrusage, a slow system call in
-  // this VM), so 200 fill the ~5 s budget. Our 1,000-problem KKT test covers the rest.
-  constexpr int kNumProblems = 60;  // Ipopt 3.11 takes ~20 ms a solve here
+// 10,000 problems in 20 shards of 500 (one ctest each, so two cores share them): one Ipopt
+// solve takes about 17 ms here (Ipopt 3.11 times every task with getrusage, a slow system call in
+// this VM), so a shard takes about 9 s and the whole check about 85 s of the suite's wall time.
+constexpr int kNumShards = 20;
+constexpr int kProblemsPerShard = 500;
+
+class QpIpoptTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(QpIpoptTest, MinimizersAgreeWithIpoptOnRandomSeikoSizedQps) {
+  constexpr int kNumProblems = kProblemsPerShard;
   DenseQpSolver ours(kSeikoQpN, kSeikoQpEq, kSeikoQpIn);
   IpoptQpSolver ipopt;
-  std::mt19937_64 rng(31337);
+  std::mt19937_64 rng(31337 + GetParam());
   Eigen::VectorXd x(kSeikoQpN);
   double worst = 0.0;
   long ipopt_iterations = 0;
   for (int trial = 0; trial < kNumProblems; ++trial) {
     const OwnedQp qp = RandomSeikoQp(rng);
-    ASSERT_TRUE(ours.Solve(qp.problem(), x).ok()) << trial;
+    const Status status = ours.Solve(qp.problem(), x);
+    ASSERT_TRUE(status.ok()) << "trial " << trial << ": " << status.detail
+                             << ", Ipopt: " << ipopt.Solve(qp.problem()).status;
     const IpoptQpResult reference = ipopt.Solve(qp.problem());
-    ASSERT_TRUE(reference.solved) << "trial " << trial << ": Ipopt status " << reference.status;
+    // Ipopt's Solve_Succeeded, or Solved_To_Acceptable_Level (1): either way x is compared below
+    ASSERT_TRUE(reference.solved || reference.status == 1)
+        << "trial " << trial << ": Ipopt status " << reference.status;
     const double error = (x - reference.x).cwiseAbs().maxCoeff();
     // on failure, the KKT residuals tell which of the two is off
     EXPECT_LT(error, 1e-6)
@@ -56,6 +65,8 @@ TEST(QpIpoptTest, MinimizersAgreeWithIpoptOnRandomSeikoSizedQps) {
   std::snprintf(text, sizeof text, "%.1f", static_cast<double>(ipopt_iterations) / kNumProblems);
   RecordProperty("mean_ipopt_iterations", text);
 }
+
+INSTANTIATE_TEST_SUITE_P(TenThousandSeededProblems, QpIpoptTest, ::testing::Range(0, kNumShards));
 
 }  // namespace
 }  // namespace teleop

@@ -21,8 +21,10 @@ struct Givens {
 };
 
 Givens MakeGivens(double* a, double* b) {
+  // nothing to zero: the identity. (Returning c = −1 here would flip a's sign while the callers,
+  // which skip s = 0, leave the partner rows or columns unrotated: R and J would disagree.)
+  if (*b == 0.0) return {};
   const double h = std::hypot(*a, *b);
-  if (h == 0.0) return {};
   const Givens g{*a / h, *b / h};
   *a = h;
   *b = 0.0;
