@@ -19,6 +19,7 @@ add_library(teleop_app STATIC
   run/run_metrics.cc
   run/run_rig.cc
   run/scenario_runner.cc
+  run/seiko_metrics.cc
   run/tick_log.cc
   run/wall_clock_pacer.cc
   scenario/scenario_loader.cc

@@ -52,6 +52,8 @@ std::string PipelineConfig::Validate() const {
   if (std::string e = filter.Validate(); !e.empty()) return "filter: " + e;
   if (std::string e = mapping.Validate(); !e.empty()) return "mapping: " + e;
   if (std::string e = ik.Validate(); !e.empty()) return "ik: " + e;
+  if (std::string e = seiko.Validate(); !e.empty()) return "seiko: " + e;
+  if (std::string e = seiko_contact.Validate(); !e.empty()) return "seiko contact: " + e;
   if (std::string e = command.Validate(); !e.empty()) return "command: " + e;
   if (std::string e = WithMapping(coupling, mapping).Validate(); !e.empty()) return "haptics: " + e;
   if (std::string e = passivity.Validate(); !e.empty()) return "passivity: " + e;
@@ -74,6 +76,8 @@ TeleopPipeline::TeleopPipeline(const PipelineConfig& config, const SerialChain& 
       filter_(config.filter),
       mapping_(config.mapping),
       ik_(chain, config.ik),
+      seiko_(chain, config.seiko),
+      seiko_contact_(config.seiko_contact),
       stream_(WithChainLimits(config.command, chain)),
       coupling_expected_(WithMapping(config.coupling, config.mapping)),
       coupling_raw_(WithMapping(config.coupling, config.mapping)),
@@ -92,12 +96,24 @@ JointVector TeleopPipeline::ServoFeedForward(const JointVector& q,
   return (torque.array() / config_.servo_stiffness_n_m_per_rad.array()).matrix();
 }
 
+JointVector TeleopPipeline::Goal() const noexcept {
+  if (config_.ik_solver != IkSolverKind::kSeiko) return q_ik_ + ServoFeedForward(q_ik_, qdot_ik_);
+  // SEIKO: θ_cmd = q_d + K⁻¹·τ_d, plus the damping term when asked for
+  JointVector torque = seiko_tau_;
+  if (config_.velocity_compensation)
+    torque += config_.servo_damping_n_m_s_per_rad.cwiseProduct(qdot_ik_);
+  return q_ik_ + (torque.array() / config_.servo_stiffness_n_m_per_rad.array()).matrix();
+}
+
 void TeleopPipeline::Reset(double t_s, const RobotState& robot) noexcept {
   q_ik_ = robot.q;
   // project a joint resting past its stop into the range
   q_ik_ = q_ik_.cwiseMax(chain_.lower_limits()).cwiseMin(chain_.upper_limits());
   qdot_ik_.setZero();
-  stream_.Reset(t_s, q_ik_ + ServoFeedForward(q_ik_, qdot_ik_));
+  seiko_.Reset(q_ik_);
+  seiko_contact_.Reset();
+  seiko_tau_ = GravityTorques(chain_, q_ik_, config_.gravity_B);
+  stream_.Reset(t_s, Goal());
   filter_.Reset();
   coupling_expected_.Reset();
   coupling_raw_.Reset();
@@ -167,24 +183,32 @@ Status TeleopPipeline::Step(double t_s, const StylusSample& sample, const RobotS
   }
   out->X_BE_target = X_target_;
 
-  // 4. one resolved-rate step of the IK state, only on fresh input (otherwise the arm holds)
+  // 4. one IK step of the IK state, only on fresh input (otherwise the arm holds)
   out->ik_status = Status::Ok();
   if (out->fresh && dt_s > 0.0) {
-    IkProblem problem;
-    problem.dt_s = dt_s;
-    problem.q = q_ik_;
-    problem.X_BE_target = X_target_;
-    problem.position_only = config_.position_only;
-    // the stylus velocity is the target's feed-forward, unless the target is held or clamped
-    if (!sample.clutch && out->mapping_status.ok()) {
-      problem.V_BE_feedforward.head<3>() = mapping_.VelocityToRobot(v_filtered_);
-    }
-    if (config_.ik_feedback == IkFeedback::kMeasured) {
-      problem.X_BE_measured = robot.X_BE;
-      problem.error_from_measured = true;
-    }
     JointVector q_next = q_ik_;
-    out->ik_status = ik_.Solve(problem, &q_next);
+    if (config_.ik_solver == IkSolverKind::kSeiko) {
+      seiko_contact_.Update(dt_s, robot, X_target_.translation(), seiko_.lambda_C().z(),
+                            &out->seiko_contact);
+      out->ik_status = seiko_.Step(X_target_, out->seiko_contact, &out->seiko);
+      q_next = out->seiko.q_d;
+      if (out->ik_status.ok()) seiko_tau_ = out->seiko.tau_d;
+    } else {
+      IkProblem problem;
+      problem.dt_s = dt_s;
+      problem.q = q_ik_;
+      problem.X_BE_target = X_target_;
+      problem.position_only = config_.position_only;
+      // the stylus velocity is the target's feed-forward, unless the target is held or clamped
+      if (!sample.clutch && out->mapping_status.ok()) {
+        problem.V_BE_feedforward.head<3>() = mapping_.VelocityToRobot(v_filtered_);
+      }
+      if (config_.ik_feedback == IkFeedback::kMeasured) {
+        problem.X_BE_measured = robot.X_BE;
+        problem.error_from_measured = true;
+      }
+      out->ik_status = ik_.Solve(problem, &q_next);
+    }
     qdot_ik_ = (q_next - q_ik_) / dt_s;
     q_ik_ = q_next;
   } else {
@@ -192,9 +216,12 @@ Status TeleopPipeline::Step(double t_s, const StylusSample& sample, const RobotS
   }
   out->q_ik = q_ik_;
   out->ik_sigma_min = ik_.diagnostics().sigma_min;
+  out->seiko_depth_m = seiko_contact_.depth_m();
+  out->seiko_target_n = seiko_contact_.target_normal_force_n();
+  out->seiko_measured_n = seiko_contact_.measured_normal_force_n();
 
   // 5. the servo goal, streamed at the command rate with the moving_time profile
-  out->q_goal = q_ik_ + ServoFeedForward(q_ik_, qdot_ik_);
+  out->q_goal = Goal();
   out->command_status = stream_.Update(t_s, out->q_goal, out->fresh, &out->command);
 
   // 6. where an unblocked arm would be: the profile setpoint minus the servo's static sag

@@ -3,6 +3,7 @@
 /// measured arm to a servo command and the force for the stylus.
 ///
 ///   stylus ─▶ 1€ filter ─▶ FrameMapping ─▶ ResolvedRateIk ─▶ (+ K⁻¹·g gravity feed-forward)
+///                                      or SeikoIk (+ SeikoContactSwitch) ─▶ q_d + K⁻¹·τ_d
 ///          ─▶ CommandStream (command_hz, moving_time profile) ─▶ JointCommand
 ///   measured EE, reference ─▶ VirtualCoupling (─▶ PassivityObserver) ─▶ f_D for the stylus
 ///
@@ -17,6 +18,13 @@
 /// when the arm is blocked) or on the measured end effector ("measured": closes the loop on the
 /// real arm and removes its sag and lag, as the RRMC circle does).
 ///
+/// With the SEIKO solver the IK state is SEIKO's q_d: in free space it tracks the target like the
+/// resolved-rate IK; once the arm touches something (the measured contact force), the contact
+/// point is held and the operator's push beyond the surface becomes a target normal force
+/// (SeikoContactSwitch). The goal is the flexibility feed-forward θ_cmd = q_d + K⁻¹·τ_d
+/// (algorithms.md §1.4): τ_d already holds gravity and the push, so gravity_compensation does not
+/// apply.
+///
 /// Safety: a stale or invalid stylus sample or robot state makes the IK stop (the arm holds its
 /// goal) and the force zero; non-finite input never reaches the command or the force; commands
 /// stay within the joint limits and the force within max_force_n.
@@ -30,6 +38,8 @@
 #include "core/haptics/passivity_observer.h"
 #include "core/haptics/virtual_coupling.h"
 #include "core/ik/resolved_rate_ik.h"
+#include "core/ik/seiko_contact_switch.h"
+#include "core/ik/seiko_ik.h"
 #include "core/io_types.h"
 #include "core/kinematics/serial_chain.h"
 #include "core/mapping/frame_mapping.h"
@@ -38,6 +48,7 @@ namespace teleop {
 
 enum class CouplingReference { kRaw, kExpected };
 enum class IkFeedback { kModel, kMeasured };
+enum class IkSolverKind { kResolvedRate, kSeiko };
 
 struct PipelineConfig {
   bool filter_enabled{true};
@@ -45,7 +56,10 @@ struct PipelineConfig {
   FrameMappingParams mapping;
   /// Re-anchor the mapping on the first fresh sample so it maps onto the arm's present pose.
   bool anchor_at_start{true};
+  IkSolverKind ik_solver{IkSolverKind::kResolvedRate};
   ResolvedRateIkParams ik;
+  SeikoParams seiko;  ///< dt_s must be the tick period
+  SeikoContactSwitchParams seiko_contact;
   IkFeedback ik_feedback{IkFeedback::kModel};
   bool position_only{false};  ///< IK on position only (orientation free)
   /// Add K⁻¹·g(q_ik) to every goal so the servos' gravity sag is cancelled.
@@ -86,6 +100,13 @@ struct PipelineOutput {
   double ramp{0.0};
   double passivity_alpha_ns_per_m{0.0};
   double ik_sigma_min{0.0};
+  /// SEIKO only: its step (q_d, τ_d, λ, residual), the contact request (with the force loop's
+  /// correction), the push depth, the operator's target and the measured normal force
+  SeikoOutput seiko;
+  SeikoContact seiko_contact;
+  double seiko_depth_m{0.0};
+  double seiko_target_n{0.0};
+  double seiko_measured_n{0.0};
   Status filter_status, mapping_status, ik_status, command_status, coupling_status,
       passivity_status;
 };
@@ -108,12 +129,17 @@ class TeleopPipeline {
  private:
   // K⁻¹·(g(q) + D·q̇), each term as configured: the goal offset that cancels the servo's sag
   JointVector ServoFeedForward(const JointVector& q, const JointVector& qdot) const noexcept;
+  // the servo goal of the present IK state: q_ik plus the solver's feed-forward
+  JointVector Goal() const noexcept;
 
   PipelineConfig config_;
   const SerialChain& chain_;
   OneEuroFilter3 filter_;
   FrameMapping mapping_;
   ResolvedRateIk ik_;
+  SeikoIk seiko_;
+  SeikoContactSwitch seiko_contact_;
+  JointVector seiko_tau_{JointVector::Zero()};  // τ_d of the last SEIKO step
   CommandStream stream_;
   VirtualCoupling coupling_expected_;
   VirtualCoupling coupling_raw_;

@@ -39,6 +39,7 @@ add_executable(core_tests
   core/resolved_rate_ik_test.cc
   core/rotation_log_test.cc
   core/pipeline_test.cc
+  core/seiko_contact_switch_test.cc
   core/serial_chain_test.cc
   core/synthetic_trace_test.cc
   core/command_stream_test.cc

@@ -13,6 +13,7 @@
 #include "app/report/plots.h"
 #include "app/report/udp_telemetry.h"
 #include "app/run/run_rig.h"
+#include "app/run/seiko_metrics.h"
 #include "app/run/tick_log.h"
 #include "app/run/video_recording.h"
 #include "app/scenario/scenario_loader.h"
@@ -33,12 +34,17 @@ Figures Simulate(const Scenario& scenario, const SerialChain& chain, CsvLogWrite
   TeleopPipeline pipeline(MakePipelineConfig(scenario, rig.servo_stiffness_n_m_per_rad,
                                              rig.servo_damping_n_m_s_per_rad),
                           chain);
-  const TickLog tick_log(chain);
+  const TickLog tick_log(chain, scenario.ik.solver == "seiko");
   std::vector<double> row(tick_log.columns().size());
 
   const double dt = 1.0 / scenario.rates.haptic_hz;
   const long ticks = std::lround(scenario.duration_s * scenario.rates.haptic_hz);
   RunMetrics metrics(static_cast<std::size_t>(ticks));
+  std::unique_ptr<SeikoMetrics> seiko_metrics;
+  if (scenario.ik.solver == "seiko") {
+    seiko_metrics = std::make_unique<SeikoMetrics>(chain, scenario.ik.seiko.torque_limit_fraction,
+                                                   scenario.rates.haptic_hz);
+  }
   RobotState state;
   rig.robot->Read(0.0, &state);
   pipeline.Reset(0.0, state);
@@ -85,6 +91,7 @@ Figures Simulate(const Scenario& scenario, const SerialChain& chain, CsvLogWrite
       record.p_intended_D = rig.intention->IntendedPosition(t);
     }
     metrics.Add(record);
+    if (seiko_metrics) seiko_metrics->Add(out, state);
     if (trace != nullptr && sample.valid) {
       const double values[] = {
           sample.t_s,      sample.p_DS.x(),           sample.p_DS.y(),
@@ -126,6 +133,10 @@ Figures Simulate(const Scenario& scenario, const SerialChain& chain, CsvLogWrite
                      {"real_time_factor", wall_s > 0 ? scenario.duration_s / wall_s : 0.0}};
   const Figures measured = metrics.Finish();
   figures.insert(figures.end(), measured.begin(), measured.end());
+  if (seiko_metrics) {
+    const Figures seiko = seiko_metrics->Finish();
+    figures.insert(figures.end(), seiko.begin(), seiko.end());
+  }
   if (video) {
     video->Finish();
     const double render_s = video->render_wall_s();
@@ -194,6 +205,10 @@ PipelineConfig MakePipelineConfig(const Scenario& s, const JointVector& servo_st
   c.ik.sigma_threshold = s.ik.sigma_threshold;
   c.ik.max_linear_m_per_s = s.ik.max_linear_m_per_s;
   c.ik.max_angular_rad_per_s = s.ik.max_angular_rad_per_s;
+  c.ik_solver = s.ik.solver == "seiko" ? IkSolverKind::kSeiko : IkSolverKind::kResolvedRate;
+  c.seiko = s.ik.seiko;
+  c.seiko.dt_s = 1.0 / s.rates.haptic_hz;
+  c.seiko_contact = s.ik.seiko_contact;
   c.ik_feedback = s.ik.feedback == "measured" ? IkFeedback::kMeasured : IkFeedback::kModel;
   c.position_only = s.ik.position_only;
   c.gravity_compensation = s.ik.gravity_compensation;
@@ -214,14 +229,15 @@ PipelineConfig MakePipelineConfig(const Scenario& s, const JointVector& servo_st
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   RunResult result;
   const SerialChain chain = LoadUrdfChain(scenario.robot.urdf);
+  const std::vector<std::string> columns = TickLog(chain, scenario.ik.solver == "seiko").columns();
   result.out_dir =
       options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + scenario.name : options.out_dir;
   // live telemetry: checked before anything is written
   std::unique_ptr<UdpTelemetry> telemetry;
   if (!options.telemetry_url.empty()) {
     try {
-      telemetry = std::make_unique<UdpTelemetry>(options.telemetry_url, TickLog(chain).columns(),
-                                                 options.telemetry_every);
+      telemetry =
+          std::make_unique<UdpTelemetry>(options.telemetry_url, columns, options.telemetry_every);
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(std::string("--telemetry: ") + e.what());
     }
@@ -233,7 +249,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     for (const std::string& name : PlotFileNames()) {
       std::filesystem::remove(result.out_dir + "/plots/" + name);
     }
-    log = std::make_unique<CsvLogWriter>(result.out_dir + "/log.csv", TickLog(chain).columns());
+    log = std::make_unique<CsvLogWriter>(result.out_dir + "/log.csv", columns);
   }
   std::unique_ptr<CsvLogWriter> trace;
   if (!options.trace_path.empty()) {

@@ -10,6 +10,8 @@
 #include "core/filter/one_euro_filter.h"
 #include "core/haptics/passivity_observer.h"
 #include "core/haptics/virtual_coupling.h"
+#include "core/ik/seiko_contact_switch.h"
+#include "core/ik/seiko_ik.h"
 #include "core/input/operator_hand.h"
 #include "core/input/synthetic_trace.h"
 #include "core/mapping/frame_mapping.h"
@@ -55,7 +57,7 @@ struct FilterConfig {
 };
 
 struct IkConfig {
-  std::string solver{"rrmc"};     ///< rrmc (seiko later)
+  std::string solver{"rrmc"};     ///< rrmc | seiko
   std::string feedback{"model"};  ///< model | measured (close the loop on the measured EE)
   bool position_only{false};
   double k_t_per_s{4.0};
@@ -66,6 +68,10 @@ struct IkConfig {
   double max_angular_rad_per_s{3.0};
   bool gravity_compensation{true};    ///< add K⁻¹·g(q) to the servo goals
   bool velocity_compensation{false};  ///< add K⁻¹·D·q̇ too (servo damping lag)
+  /// solver: seiko (ik.seiko in YAML): the QP's weights and limits, and when and how hard it
+  /// presses. dt_s is the haptic period, set by the runner.
+  SeikoParams seiko;
+  SeikoContactSwitchParams seiko_contact;
 };
 
 struct CommandConfig {

@@ -115,7 +115,7 @@ void VisitFields(V& v, MappingConfig* p) {
 
 template <class V>
 void VisitFields(V& v, IkConfig* p) {
-  v.Choice("solver", &p->solver, {"rrmc"});
+  v.Choice("solver", &p->solver, {"rrmc", "seiko"});
   v.Choice("feedback", &p->feedback, {"model", "measured"});
   v.Bool("position_only", &p->position_only);
   v.Number("k_t_per_s", &p->k_t_per_s, Range::Closed(0, 1000));
@@ -126,6 +126,30 @@ void VisitFields(V& v, IkConfig* p) {
   v.Number("max_angular_rad_per_s", &p->max_angular_rad_per_s, {0, 1000, true, false});
   v.Bool("gravity_compensation", &p->gravity_compensation);
   v.Bool("velocity_compensation", &p->velocity_compensation);
+  v.Section("seiko", [&](V& x) {
+    SeikoParams& q = p->seiko;
+    x.Vector6("posture_rad", &q.posture_rad, Range::Closed(-M_PI, M_PI));
+    x.Number("position_weight", &q.position_weight, Range::AtLeast(0));
+    x.Number("orientation_weight", &q.orientation_weight, Range::AtLeast(0));
+    x.Number("posture_weight", &q.posture_weight, Range::AtLeast(0));
+    x.Number("step_weight", &q.step_weight, Range::Positive());
+    x.Number("torque_weight", &q.torque_weight, Range::AtLeast(0));
+    x.Number("force_tangent_weight", &q.force_tangent_weight, Range::AtLeast(0));
+    x.Number("force_normal_weight", &q.force_normal_weight, Range::AtLeast(0));
+    x.Number("force_step_weight", &q.force_step_weight, Range::Positive());
+    x.Number("friction_coefficient", &q.friction_coefficient, Range::Positive());
+    x.Number("max_normal_force_n", &q.max_normal_force_n, {0, 1000, true, false});
+    x.Number("force_rate_n_per_s", &q.force_rate_n_per_s, {0, 1e4, true, false});
+    x.Number("torque_limit_fraction", &q.torque_limit_fraction, {0, 1, true, false});
+    SeikoContactSwitchParams& c = p->seiko_contact;
+    x.Number("onset_force_n", &c.onset_force_n, {0, 100, true, false});
+    x.Number("push_stiffness_n_per_m", &c.push_stiffness_n_per_m, {0, 1e5, true, false});
+    x.Number("push_deadband_m", &c.push_deadband_m, Range::Closed(0, 0.1));
+    x.Number("max_target_force_n", &c.max_target_force_n, {0, 1000, true, false});
+    x.Number("release_margin_m", &c.release_margin_m, Range::Closed(0, 0.1));
+    x.Number("force_gain_per_s", &c.force_gain_per_s, Range::Closed(0, 1000));
+    x.Number("max_force_correction_n", &c.max_force_correction_n, Range::Closed(0, 100));
+  });
 }
 
 template <class V>
@@ -235,6 +259,11 @@ void CheckScenario(const std::string& file, Scenario* s) {
   Check(file, "master.synthetic", s->master.synthetic.Validate());
   Check(file, "master.operator", s->master.operator_hand.Validate());
   Check(file, "command", s->command.profile.Validate());
+  s->ik.seiko.dt_s = 1.0 / r.haptic_hz;
+  if (s->ik.solver == "seiko") {
+    Check(file, "ik.seiko", s->ik.seiko.Validate());
+    Check(file, "ik.seiko", s->ik.seiko_contact.Validate());
+  }
   // the coupling renders through the mapping's rotation and force scale
   s->haptics.coupling.R_BD = s->mapping.params.R_BD;
   s->haptics.coupling.force_scale = s->mapping.params.force_scale;
@@ -335,6 +364,15 @@ const std::vector<std::string>& KnownMetrics() {
       "filter.lag_s",
       "timing.tick_us_p50",
       "timing.tick_us_p99",
+      "seiko.max_residual_n_m",
+      "seiko.max_torque_ratio",
+      "seiko.max_effort_ratio",
+      "seiko.qp_failures",
+      "seiko.contact_s",
+      "seiko.max_target_n",
+      "seiko.steady_ticks",
+      "seiko.steady_force_error_n",
+      "seiko.steady_force_excess_n",
   };
   return metrics;
 }

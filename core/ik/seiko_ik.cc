@@ -30,7 +30,7 @@ std::string SeikoParams::Validate() const {
   if (!Positive(step_weight) || !Positive(force_step_weight)) {
     return "step_weight and force_step_weight must be > 0 (they keep the QP strictly convex)";
   }
-  for (double c : {position_clamp_m, orientation_clamp_rad, posture_clamp_rad}) {
+  for (double c : {position_clamp_m, contact_clamp_m, orientation_clamp_rad, posture_clamp_rad}) {
     if (!Positive(c)) return "clamps must be > 0";
   }
   if (!Positive(friction_coefficient)) return "friction_coefficient must be > 0";
@@ -111,11 +111,15 @@ Status SeikoIk::Step(const Eigen::Isometry3d& X_BE_target, const SeikoContact& c
     AddCost<3>(A, e_pos, Eigen::Vector3d::Constant(params_.position_weight));
   }
   if (contact.enabled || releasing) {
-    // in contact toward the target normal force; releasing, toward zero as fast as allowed
+    // in contact toward the target normal force; releasing, toward zero as fast as allowed.
+    // While the contact point is still being brought back onto its target the force is held:
+    // moving q and λ together is what the linearisation neglects (the (∂J_pᵀ/∂q·Δλ)·Δq term)
     Eigen::Matrix<double, 3, kN> A = Eigen::Matrix<double, 3, kN>::Zero();
     A.rightCols<3>().setIdentity();
-    const Eigen::Vector3d lambda_target(0.0, 0.0,
-                                        contact.enabled ? contact.target_normal_force_n : 0.0);
+    const bool placing = contact.enabled && (contact.p_BC_target - X_BE.translation()).norm() >
+                                                params_.contact_clamp_m;
+    Eigen::Vector3d lambda_target(0.0, 0.0, contact.enabled ? contact.target_normal_force_n : 0.0);
+    if (placing) lambda_target = lambda_C_;
     AddCost<3>(A, lambda_target - lambda_C_,
                Eigen::Vector3d(params_.force_tangent_weight, params_.force_tangent_weight,
                                params_.force_normal_weight));
@@ -139,9 +143,10 @@ Status SeikoIk::Step(const Eigen::Isometry3d& X_BE_target, const SeikoContact& c
   // (none while a force is still being released)
   A_eq_.setZero();
   const int num_eq = releasing ? 0 : kEq;
+  num_eq_ = num_eq;
   if (contact.enabled) {
     A_eq_.leftCols<6>() = J_p;
-    b_eq_ = contact.p_BC_target - X_BE.translation();
+    b_eq_ = Clamp(contact.p_BC_target - X_BE.translation(), params_.contact_clamp_m);
   } else {
     A_eq_.rightCols<3>().setIdentity();
     b_eq_ = -lambda_C_;

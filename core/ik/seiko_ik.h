@@ -27,17 +27,25 @@
 namespace teleop {
 
 struct SeikoParams {
-  double dt_s{0.001};                ///< control period [s]
-  double position_weight{1000.0};    ///< free end-effector position
-  double orientation_weight{100.0};  ///< end-effector orientation (both modes)
-  double posture_weight{0.1};
-  double step_weight{2e3};  ///< Δq regularisation per tick (how far one tick may go)
+  double dt_s{0.001};              ///< control period [s]
+  double position_weight{1000.0};  ///< free end-effector position
+  /// end-effector orientation (both modes): position_weight × (0.1 m)², so 1 cm and 0.1 rad of
+  /// error cost alike. Higher, a level gripper moved sideways would hold its yaw (which needs
+  /// large wrist motions there) instead of following the target
+  double orientation_weight{10.0};
+  double posture_weight{0.01};
+  double step_weight{10.0};  ///< Δq regularisation per tick (1e4·dt, algorithms.md §1.5)
   double torque_weight{1e-4};
   double force_tangent_weight{1.0};  ///< λ_x, λ_y toward the target (0)
   double force_normal_weight{1e4};   ///< λ_z toward the target normal force ("push mode")
   double force_step_weight{10.0};    ///< Δλ regularisation
-  double position_clamp_m{0.01};
-  double orientation_clamp_rad{0.1};
+  /// per-tick error clamps: they bound each step (0.2 m/s and 2 rad/s at 1 kHz; the SEIKO
+  /// retargeting rate-limits its input to 0.2 m/s, algorithms.md §1.3), which keeps the
+  /// linearisation's residual small and the motion smooth
+  double position_clamp_m{2e-4};
+  /// how far the contact point may be moved back onto its target in one tick [m]
+  double contact_clamp_m{5e-5};
+  double orientation_clamp_rad{2e-3};
   double posture_clamp_rad{0.1};
   double friction_coefficient{0.5};
   double min_normal_force_n{0.0};
@@ -81,6 +89,11 @@ class SeikoIk {
   const JointVector& q_d() const { return q_d_; }
   const Eigen::Vector3d& lambda_C() const { return lambda_C_; }
   const SeikoParams& params() const { return params_; }
+  /// The QP of the last Step() (views into SEIKO's own storage, valid until the next Step), for
+  /// benchmarks and cross-checks against another solver.
+  QpProblem last_problem() const {
+    return {H_, c_, A_eq_.topRows(num_eq_), b_eq_.head(num_eq_), A_in_, b_in_};
+  }
 
  private:
   static constexpr int kN = 9, kEq = 3, kIn = 36;
@@ -106,6 +119,7 @@ class SeikoIk {
   Eigen::Matrix<double, kIn, kN> A_in_;
   Eigen::Matrix<double, kIn, 1> b_in_;
   Eigen::Matrix<double, kN, 1> x_;
+  int num_eq_{0};
 };
 
 }  // namespace teleop

@@ -86,6 +86,24 @@ TEST(ScenarioLoaderTest, BadInputNamesFileLineColumnAndKey) {
   EXPECT_NE(ErrorOf("duration_s: [1\n").find("not valid YAML"), std::string::npos);
 }
 
+TEST(ScenarioLoaderTest, SeikoIsASolverWithItsOwnSection) {
+  const Scenario s = LoadScenario(testing::WriteTempFile(
+      "seiko.yaml",
+      "rates: {haptic_hz: 500}\n"
+      "ik: {solver: seiko, seiko: {push_stiffness_n_per_m: 250, max_target_force_n: 4,\n"
+      "     posture_rad: [0, 0.1, -0.1, 0, 1.5, 0], force_rate_n_per_s: 15}}\n"));
+  EXPECT_EQ(s.ik.solver, "seiko");
+  EXPECT_EQ(s.ik.seiko_contact.push_stiffness_n_per_m, 250.0);
+  EXPECT_EQ(s.ik.seiko_contact.max_target_force_n, 4.0);
+  EXPECT_EQ(s.ik.seiko.force_rate_n_per_s, 15.0);
+  EXPECT_EQ(s.ik.seiko.posture_rad[4], 1.5);
+  EXPECT_EQ(s.ik.seiko.dt_s, 1.0 / 500.0);  // the haptic period
+  EXPECT_EQ(ErrorOf("ik: {solver: seiko, seiko: {push_deadband_m: -1}}\n"),
+            "bad.yaml:1:46: ik.seiko.push_deadband_m: expected a number in [0, 0.1], got -1");
+  EXPECT_EQ(ErrorOf("ik: {solver: qp}\n"),
+            "bad.yaml:1:14: ik.solver: expected one of rrmc, seiko, got 'qp'");
+}
+
 TEST(ScenarioLoaderTest, OverridesWinAndAreNamedInErrors) {
   const Scenario s =
       LoadScenario(testing::WriteTempFile("o.yaml", "haptics: {stiffness_n_per_m: 100}\n"),

@@ -40,7 +40,8 @@ target_link_libraries(gravity_bench PRIVATE teleop_app benchmark::benchmark tele
 
 # one SEIKO step (issue bar: median <= 25 us):  build/tests/bench/seiko_bench
 add_executable(seiko_bench seiko_bench.cc)
-target_link_libraries(seiko_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+target_link_libraries(seiko_bench PRIVATE teleop_app teleop_ipopt_support benchmark::benchmark
+  teleop_warnings)
 
 # one SEIKO-sized QP (9 vars, 3 eq, 36 ineq): ours vs Ipopt:  build/tests/bench/qp_bench
 add_executable(qp_bench qp_bench.cc)

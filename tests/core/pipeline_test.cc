@@ -111,8 +111,11 @@ TEST_F(PipelineTest, StepDoesNotAllocate) {
   EXPECT_EQ(counter.count(), 0u);
 }
 
-TEST_F(PipelineTest, PropertyNothingNonFiniteOrOutOfLimitsEverLeaves) {
-  config_.passivity_enabled = true;
+// 1,000 seeded ticks with faults of every kind: nothing non-finite or out of limits leaves
+void CheckPropertyNothingNonFiniteOrOutOfLimitsEverLeaves(const PipelineConfig& config,
+                                                          const SerialChain& chain_,
+                                                          const JointVector& kStart) {
+  const PipelineConfig& config_ = config;
   TeleopPipeline pipeline(config_, chain_);
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -133,6 +136,11 @@ TEST_F(PipelineTest, PropertyNothingNonFiniteOrOutOfLimitsEverLeaves) {
     robot = StateAt(chain_, t, out.q_expected.allFinite() && k > 0 ? out.q_expected : kStart);
     if (fault == 6) robot.q[k % 6] = NAN;
     if (fault == 7) robot.X_BE.translation().x() = INFINITY;
+    if (fault == 8 || fault == 9) {  // touching, sometimes with a broken force reading
+      robot.in_contact = true;
+      robot.f_contact_B = Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), 2.0 + u(rng));
+      if (fault == 9) robot.f_contact_B[k % 3] = NAN;
+    }
     pipeline.Step(t, s, robot, &out);
     ASSERT_TRUE(out.f_D.allFinite());
     ASSERT_LE(out.f_D.norm(), config_.coupling.max_force_n + 1e-12);
@@ -141,6 +149,80 @@ TEST_F(PipelineTest, PropertyNothingNonFiniteOrOutOfLimitsEverLeaves) {
     ASSERT_TRUE(out.q_ik.allFinite());
     ASSERT_TRUE(out.X_BE_target.matrix().allFinite());
   }
+}
+
+TEST_F(PipelineTest, PropertyNothingNonFiniteOrOutOfLimitsEverLeaves) {
+  config_.passivity_enabled = true;
+  CheckPropertyNothingNonFiniteOrOutOfLimitsEverLeaves(config_, chain_, kStart);
+}
+
+TEST_F(PipelineTest, PropertyNothingNonFiniteOrOutOfLimitsEverLeavesWithSeiko) {
+  config_.passivity_enabled = true;
+  config_.ik_solver = IkSolverKind::kSeiko;
+  CheckPropertyNothingNonFiniteOrOutOfLimitsEverLeaves(config_, chain_, kStart);
+}
+
+TEST_F(PipelineTest, SeikoStepDoesNotAllocate) {
+  config_.ik_solver = IkSolverKind::kSeiko;
+  TeleopPipeline pipeline(config_, chain_);
+  RobotState robot = StateAt(chain_, 0.0, kStart);
+  pipeline.Reset(0.0, robot);
+  PipelineOutput out;
+  testing::AllocationCounter counter;
+  for (int k = 0; k < 1000; ++k) {
+    const double t = 1e-3 * k;
+    pipeline.Step(t, SampleAt(t, {0.01 * std::sin(3 * t), 0, 0}), robot, &out);
+    robot = StateAt(chain_, t, out.q_expected);
+    robot.in_contact = k > 500;  // and into a contact halfway
+    robot.f_contact_B = robot.in_contact ? Eigen::Vector3d(0, 0, 2) : Eigen::Vector3d::Zero();
+  }
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_TRUE(out.seiko_contact.enabled);
+}
+
+TEST_F(PipelineTest, SeikoGoalIsTheEquilibriumFeedForwardAndAPushBecomesAForce) {
+  config_.ik_solver = IkSolverKind::kSeiko;
+  config_.command.command_hz = 1000;  // every tick issues, so the command is this tick's goal
+  config_.command.profile.moving_time_s = 0;
+  config_.command.profile.accel_time_s = 0;
+  TeleopPipeline pipeline(config_, chain_);
+  RobotState robot = StateAt(chain_, 0.0, kStart);
+  pipeline.Reset(0.0, robot);
+  PipelineOutput out;
+  // free: θ_cmd = q_d + K⁻¹·τ_d with τ_d = g(q_d)
+  pipeline.Step(0.001, SampleAt(0.001, {0, 0, 0}), robot, &out);
+  ASSERT_TRUE(out.ik_status.ok()) << out.ik_status.detail;
+  const JointVector K = config_.servo_stiffness_n_m_per_rad;
+  EXPECT_LT((out.q_goal - (out.seiko.q_d + (out.seiko.tau_d.array() / K.array()).matrix()))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
+  EXPECT_FALSE(out.seiko_contact.enabled);
+  // the arm touches a surface below it; the operator pushes 2 cm down
+  robot.in_contact = true;
+  robot.f_contact_B = Eigen::Vector3d(0, 0, 1.0);
+  double t = 0.001;
+  for (int k = 0; k < 1500; ++k) {
+    t += 0.001;
+    const Eigen::Vector3d down_B(0, 0, -0.02 * std::min(1.0, k / 500.0));
+    const Eigen::Vector3d p_D = config_.mapping.R_BD.transpose() * down_B / config_.mapping.scale;
+    pipeline.Step(t, SampleAt(t, p_D), robot, &out);
+    ASSERT_TRUE(out.ik_status.ok()) << out.ik_status.detail;
+  }
+  ASSERT_TRUE(out.seiko_contact.enabled);
+  EXPECT_NEAR(out.seiko_contact.R_BC.col(2).z(), 1.0, 1e-12);  // the measured normal
+  // target = k_push·(depth − δ), and with the measured force stuck at 1 N the force loop adds
+  const SeikoContactSwitchParams& c = config_.seiko_contact;
+  EXPECT_NEAR(out.seiko_target_n,
+              c.push_stiffness_n_per_m * (out.seiko_depth_m - c.push_deadband_m), 1e-9);
+  EXPECT_GT(out.seiko_depth_m, 0.015);
+  EXPECT_GT(out.seiko.lambda_C.z(), out.seiko_target_n);
+  // the goal carries the push: θ_cmd − q_d = K⁻¹·τ_d with τ_d = g − J_pᵀ·R_c·λ
+  EXPECT_LT((out.q_goal - (out.seiko.q_d + (out.seiko.tau_d.array() / K.array()).matrix()))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
+  EXPECT_LT(out.seiko.equilibrium_residual_n_m, 1e-6);
 }
 
 TEST_F(PipelineTest, ValidateNamesTheStage) {

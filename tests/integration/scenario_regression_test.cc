@@ -88,6 +88,57 @@ TEST(ScenarioRegressionTest, BoxPressFeelsTheBoxWithinLimits) {
   }
 }
 
+TEST(ScenarioRegressionTest, SeikoPressRealisesTheTargetForceWithinLimitsAndInEquilibrium) {
+  const RunResult r = RunShipped("seiko_press");
+  EXPECT_TRUE(r.all_expectations_met);
+  EXPECT_LT(Figure(r, "seiko.max_residual_n_m"), 1e-6);  // issue 6 bar
+  EXPECT_LE(Figure(r, "seiko.steady_force_excess_n"), 0.0);
+  EXPECT_GE(Figure(r, "seiko.steady_ticks"), 1000.0);
+
+  // tick by tick from the log: the 0 → 5 N → 0 ramp, torques within 0.65 × the URDF effort
+  // (URDF effort limits: 10, 20, 15, 2, 5, 1 N·m — models/vx300s/vx300s.urdf)
+  const TimeSeriesCsv log = ReadLog(r.out_dir);
+  const int target = log.Column("seiko/target_n"), measured = log.Column("seiko/measured_n");
+  const int lambda_z = log.Column("seiko/lambda/z"), contact = log.Column("seiko/contact");
+  ASSERT_GE(target, 0);
+  ASSERT_GE(log.Column("seiko/lambda/x"), 0);
+  const char* joints[] = {"waist",        "shoulder",    "elbow",
+                          "forearm_roll", "wrist_angle", "wrist_rotate"};
+  const double effort[] = {10, 20, 15, 2, 5, 1};
+  double peak = 0.0, peak_t = 0.0;
+  for (std::size_t k = 0; k < log.rows(); ++k) {
+    for (int j = 0; j < 6; ++j) {
+      const int c = log.Column(std::string("seiko/tau/") + joints[j]);
+      ASSERT_GE(c, 0);
+      ASSERT_LE(std::abs(log.at(k, c)), 0.65 * effort[j] + 1e-9) << joints[j] << " tick " << k;
+    }
+    ASSERT_GE(log.at(k, lambda_z), -1e-9);  // the box only pushes
+    if (log.at(k, target) > peak) {
+      peak = log.at(k, target);
+      peak_t = log.at(k, log.t_column);
+    }
+  }
+  EXPECT_NEAR(peak, 5.0, 1e-9);
+  EXPECT_EQ(log.at(0, target), 0.0);
+  EXPECT_EQ(log.at(log.rows() - 1, target), 0.0);
+  EXPECT_EQ(log.at(log.rows() - 1, contact), 0.0);  // released at the end
+  // one second into the plateau the box pushes back with 5 N (bar: 10 % or 0.3 N)
+  const std::size_t k_hold = static_cast<std::size_t>((peak_t + 1.0) * 1000.0);
+  ASSERT_LT(k_hold, log.rows());
+  EXPECT_NEAR(log.at(k_hold, measured), 5.0, 0.3);
+}
+
+TEST(ScenarioRegressionTest, SeikoInFreeSpaceTracksLikeTheResolvedRateIk) {
+  const RunResult rrmc = RunShipped("free_motion", "free_motion_rrmc");
+  const RunResult seiko = RunShipped("free_motion", "free_motion_seiko", {"ik.solver=seiko"});
+  EXPECT_EQ(Figure(seiko, "contact.ticks"), 0.0);
+  EXPECT_EQ(Figure(seiko, "seiko.contact_s"), 0.0);
+  EXPECT_LT(Figure(seiko, "seiko.max_residual_n_m"), 1e-6);
+  // the servo profile's lag dominates both; SEIKO stays within a millimetre of RRMC
+  EXPECT_NEAR(Figure(seiko, "tracking.rmse_m"), Figure(rrmc, "tracking.rmse_m"), 1e-3);
+  EXPECT_LT(Figure(seiko, "feedback.free_space_rms_n"), 0.05);
+}
+
 TEST(ScenarioRegressionTest, SameScenarioTwiceGivesAByteIdenticalLog) {
   const RunResult a = RunShipped("box_press", "box_press_a");
   const RunResult b = RunShipped("box_press", "box_press_b");
