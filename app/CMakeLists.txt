@@ -1,3 +1,8 @@
+# Dynamixel Protocol 2.0 packets: std only, shared by the arm backend, its emulator and fuzz targets
+add_library(teleop_dynamixel_protocol STATIC hardware/dynamixel_protocol.cc)
+target_include_directories(teleop_dynamixel_protocol PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(teleop_dynamixel_protocol PRIVATE teleop_warnings)
+
 # teleop_app: everything with a file, a model format, a simulator or a command line.
 add_library(teleop_app STATIC
   cli/cli.cc
@@ -9,6 +14,9 @@ add_library(teleop_app STATIC
   sources/recorded_trace.cc
   sources/simulated_stylus.cc
   cli/fk_command.cc
+  hardware/dynamixel_bus.cc
+  hardware/dynamixel_robot.cc
+  hardware/serial_port.cc
   model/source_tree.cc
   model/urdf_chain_loader.cc
   report/atomic_file.cc
@@ -31,7 +39,7 @@ add_library(teleop_app STATIC
 target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(teleop_app
-  PUBLIC teleop_core mujoco::mujoco yaml-cpp
+  PUBLIC teleop_core teleop_dynamixel_protocol mujoco::mujoco yaml-cpp
   PRIVATE ${urdfdom_LIBRARIES} CLI11::CLI11 Threads::Threads teleop_warnings)
 
 # rendering: OSMesa (software GL) for MuJoCo's off-screen buffer, ffmpeg for the video

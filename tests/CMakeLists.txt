@@ -3,11 +3,12 @@ include(GoogleTest)
 
 add_library(teleop_test_support STATIC
   support/allocation_counter.cc
+  support/dynamixel_emulator.cc
   support/mujoco_warning_guard.cc
 )
 target_include_directories(teleop_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(teleop_test_support PUBLIC teleop_core mujoco::mujoco GTest::gtest
-  PRIVATE teleop_warnings)
+target_link_libraries(teleop_test_support PUBLIC teleop_core teleop_dynamixel_protocol
+  mujoco::mujoco GTest::gtest Threads::Threads PRIVATE teleop_warnings)
 
 # KDL, the reference implementation for kinematics (agreement tests and benchmarks)
 find_package(orocos_kdl REQUIRED)
@@ -53,6 +54,9 @@ gtest_discover_tests(core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 # app: models, loaders, MuJoCo, command line
 add_executable(app_tests
   app/cli_test.cc
+  app/dynamixel_bus_test.cc
+  app/dynamixel_protocol_test.cc
+  app/dynamixel_robot_test.cc
   app/gravity_mujoco_test.cc
   app/static_derivatives_mujoco_test.cc
   app/filter_command_test.cc
