@@ -57,6 +57,7 @@ add_executable(app_tests
   app/dynamixel_bus_test.cc
   app/dynamixel_protocol_test.cc
   app/dynamixel_robot_test.cc
+  app/dynamixel_run_test.cc
   app/gravity_mujoco_test.cc
   app/static_derivatives_mujoco_test.cc
   app/filter_command_test.cc

@@ -45,7 +45,9 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
       "to renders/<name>/");
   AddScenarioOptions(run, options);
   run->add_option("--out", options->out_dir, "output directory (default renders/<name>)");
-  run->add_option("--backend", options->backend, "sim or hardware (overrides robot.backend)")
+  run->add_option("--backend", options->backend,
+                  "sim or hardware (overrides robot.backend); hardware runs on the wall clock "
+                  "and cannot --render")
       ->check(CLI::IsMember({"sim", "hardware"}));
   run->add_flag("--quiet", options->quiet, "no progress line");
   run->add_flag("--render", options->render, "also write video.mp4 (off-screen, H.264)");

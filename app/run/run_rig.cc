@@ -1,5 +1,7 @@
 #include "app/run/run_rig.h"
 
+#include "app/hardware/dynamixel_robot.h"
+#include "app/run/wall_clock_pacer.h"
 #include "app/sim/mujoco_robot.h"
 #include "app/sources/faulty_link.h"
 #include "app/sources/recorded_trace.h"
@@ -22,6 +24,33 @@ void ReadServoModel(const mjModel& m, const SerialChain& chain, RunRig* rig) {
   }
 }
 
+// the real arm: the servo model comes from the scenario's MJCF (only read, never simulated),
+// else from the numbers models/vx300s/vx300s.xml derives from the ROBOTIS data
+void MakeHardwareArm(const Scenario& scenario, const SerialChain& chain, RunRig* rig) {
+  if (!scenario.robot.model.empty()) {
+    const MjModelPtr model = LoadMjcf(scenario.robot.model);
+    ReadServoModel(*model, chain, rig);
+  } else {
+    rig->servo_stiffness_n_m_per_rad = kVx300sServoStiffness_n_m_per_rad;
+    rig->servo_damping_n_m_s_per_rad = kVx300sServoDamping_n_m_s_per_rad;
+  }
+  DynamixelRobotConfig config;
+  config.port = scenario.robot.port;
+  config.baud = scenario.robot.baud;
+  config.timeout_s = scenario.robot.timeout_s;
+  config.max_retries = scenario.robot.max_retries;
+  config.state_period_s = scenario.robot.state_period_s;
+  config.stale_command_s = scenario.robot.stale_command_s;
+  config.torque_off_on_deactivate = scenario.robot.torque_off_on_deactivate;
+  config.profile = scenario.command.profile;
+  rig->robot = std::make_unique<DynamixelRobot>(chain, config);
+  rig->robot->Configure();
+  rig->robot->Activate();
+  // the loop runs on the wall clock: the arm moves in real time
+  auto pacer = std::make_shared<WallClockPacer>();
+  rig->advance_to = [pacer](double t_s) { pacer->WaitUntil(t_s); };
+}
+
 }  // namespace
 
 RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
@@ -29,21 +58,21 @@ RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
 
   // the arm
   if (scenario.robot.backend == "hardware") {
-    throw DeviceError("robot.backend: hardware: the Dynamixel bus backend (port " +
-                      scenario.robot.port + ") is not part of this build yet");
+    MakeHardwareArm(scenario, chain, &rig);
+  } else {
+    rig.world = std::make_unique<MujocoWorld>(scenario.robot.model);
+    MujocoRobotConfig config;
+    config.q_initial = scenario.robot.q_initial;
+    config.settle_s = scenario.robot.settle_s;
+    config.profile = scenario.command.profile;
+    auto robot = std::make_unique<MujocoRobot>(rig.world.get(), chain, config);
+    MujocoRobot* sim = robot.get();
+    rig.advance_to = [sim](double t_s) { sim->Advance(t_s); };
+    rig.robot = std::move(robot);
+    rig.robot->Configure();
+    rig.robot->Activate();
+    ReadServoModel(rig.world->model(), chain, &rig);
   }
-  rig.world = std::make_unique<MujocoWorld>(scenario.robot.model);
-  MujocoRobotConfig config;
-  config.q_initial = scenario.robot.q_initial;
-  config.settle_s = scenario.robot.settle_s;
-  config.profile = scenario.command.profile;
-  auto robot = std::make_unique<MujocoRobot>(rig.world.get(), chain, config);
-  MujocoRobot* sim = robot.get();
-  rig.advance_to = [sim](double t_s) { sim->Advance(t_s); };
-  rig.robot = std::move(robot);
-  rig.robot->Configure();
-  rig.robot->Activate();
-  ReadServoModel(rig.world->model(), chain, &rig);
 
   // the stylus: an intention, optionally moved by the operator hand under the rendered force
   const MasterConfig& master = scenario.master;

@@ -27,13 +27,23 @@ struct RunRig {
   /// The operator's intended motion, when synthetic and without the hand model (for the filter
   /// figures); else null.
   std::unique_ptr<SyntheticTrace> intention;
-  /// The servo model, from the MJCF actuators: stiffness K [N·m/rad] and damping D.
+  /// The servo model, from the MJCF actuators: stiffness K [N·m/rad] and damping D (on hardware
+  /// too: the pipeline's gravity and lag compensation use them).
   JointVector servo_stiffness_n_m_per_rad;
   JointVector servo_damping_n_m_s_per_rad;
 };
 
-/// Builds, configures and activates everything. Throws ScenarioError, MujocoLoadError,
-/// TraceError or DeviceError.
+/// The servo model of the real arm when no MJCF is given: the numbers models/vx300s/vx300s.xml
+/// derives from the ROBOTIS data (stiffness = stall torque × 4.6038 per rad for position P gain
+/// 800; damping = stall torque / no-load speed; shoulder and elbow have two XM540-W270 each).
+inline const JointVector kVx300sServoStiffness_n_m_per_rad =
+    (JointVector() << 48.80, 97.60, 97.60, 48.80, 48.80, 18.88).finished();
+inline const JointVector kVx300sServoDamping_n_m_s_per_rad =
+    (JointVector() << 3.374, 6.748, 6.748, 3.374, 3.374, 0.851).finished();
+
+/// Builds, configures and activates everything. robot.backend "hardware": a DynamixelRobot on
+/// robot.port, the servo model read from robot.model, advance_to waiting for the wall clock. Throws
+/// ScenarioError, MujocoLoadError, TraceError or DeviceError.
 RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain);
 
 }  // namespace teleop::app

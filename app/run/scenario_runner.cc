@@ -25,6 +25,14 @@ using Clock = std::chrono::steady_clock;
 constexpr const char* kOutputs[] = {"log.csv", "summary.json", "scenario.resolved.yaml",
                                     "video.mp4"};
 
+// a robot that can no longer read or move ends the run: it holds, and the error names what failed
+[[noreturn]] void StopOnRobotFailure(RobotBackend* robot, const Status& status) {
+  std::string what = robot->DescribeFailure();
+  if (what.empty()) what = status.detail;
+  robot->Deactivate();
+  throw DeviceError(what);
+}
+
 // the figures of one run, without writing anything but the log (when given)
 Figures Simulate(const Scenario& scenario, const SerialChain& chain, CsvLogWriter* log,
                  CsvLogWriter* trace, const std::string& video_path, UdpTelemetry* telemetry,
@@ -40,7 +48,9 @@ Figures Simulate(const Scenario& scenario, const SerialChain& chain, CsvLogWrite
   const long ticks = std::lround(scenario.duration_s * scenario.rates.haptic_hz);
   RunMetrics metrics(static_cast<std::size_t>(ticks));
   RobotState state;
-  rig.robot->Read(0.0, &state);
+  if (const Status s = rig.robot->Read(0.0, &state); s.code == StatusCode::kFailed) {
+    StopOnRobotFailure(rig.robot.get(), s);
+  }
   pipeline.Reset(0.0, state);
 
   // the video, if asked for: frames due in simulated time, the first one at t = 0
@@ -62,11 +72,15 @@ Figures Simulate(const Scenario& scenario, const SerialChain& chain, CsvLogWrite
   for (long k = 0; k < ticks; ++k) {
     const double t = k * dt;
     rig.stylus->Read(t, &sample);
-    rig.robot->Read(t, &state);
+    if (const Status s = rig.robot->Read(t, &state); s.code == StatusCode::kFailed) {
+      StopOnRobotFailure(rig.robot.get(), s);
+    }
     const Clock::time_point before = Clock::now();
     pipeline.Step(t, sample, state, &out);
     metrics.AddStepTime(std::chrono::duration<double, std::micro>(Clock::now() - before).count());
-    rig.robot->Write(t, out.command);
+    if (const Status s = rig.robot->Write(t, out.command); s.code == StatusCode::kFailed) {
+      StopOnRobotFailure(rig.robot.get(), s);
+    }
     rig.device->WriteForce(t, out.f_D);
 
     TickRecord record;
@@ -213,6 +227,9 @@ PipelineConfig MakePipelineConfig(const Scenario& s, const JointVector& servo_st
 
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   RunResult result;
+  if (options.render && scenario.robot.backend == "hardware") {
+    throw ScenarioError("--render: rendering needs the simulation, and robot.backend is hardware");
+  }
   const SerialChain chain = LoadUrdfChain(scenario.robot.urdf);
   result.out_dir =
       options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + scenario.name : options.out_dir;

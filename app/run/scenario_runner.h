@@ -56,6 +56,10 @@ PipelineConfig MakePipelineConfig(const Scenario& scenario, const JointVector& s
 
 /// Runs `scenario` (and its variants). Throws ScenarioError, MujocoLoadError, TraceError,
 /// DeviceError or OutputError; nothing looks complete in the output directory if it does.
+/// With robot.backend hardware the loop is paced on the wall clock (real_time_factor ≈ 1) and
+/// rendering is refused (ScenarioError: it needs the simulation). A robot Read or Write that
+/// returns kFailed ends the run: the robot is deactivated (it holds) and a DeviceError names what
+/// failed (RobotBackend::DescribeFailure, e.g. the port and the servo ID).
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options);
 
 }  // namespace teleop::app

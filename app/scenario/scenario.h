@@ -29,8 +29,16 @@ struct RobotConfig {
   std::string model;           ///< MJCF scene (default: models/scene_box.xml of the source tree)
   std::string urdf;            ///< URDF of the arm (default: models/vx300s/vx300s.urdf)
   std::string port{"/dev/ttyDXL"};  ///< serial port of the Dynamixel bus (hardware)
+  /// Simulation only: where the arm starts (the real arm starts where it is).
   JointVector q_initial{(JointVector() << 0.0, -0.96, 1.16, 0.0, -0.3, 0.0).finished()};
   double settle_s{1.0};  ///< simulation only: settle under gravity before t = 0
+  // hardware only: the Dynamixel bus (DynamixelRobotConfig)
+  int baud{1000000};            ///< bus speed [bit/s]
+  double timeout_s{0.01};       ///< wait for a status packet, per attempt [s]
+  int max_retries{2};           ///< further attempts after a failed transaction
+  double state_period_s{0.01};  ///< refresh the joint state at most this often [s] (100 Hz)
+  double stale_command_s{0.5};  ///< hold position after this long without a command [s]
+  bool torque_off_on_deactivate{false};  ///< at the end of the run (the arm then falls)
 };
 
 struct MasterConfig {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "app/hardware/serial_port.h"
 #include "app/model/source_tree.h"
 
 namespace teleop::app {
@@ -46,6 +47,12 @@ void VisitFields(V& v, RobotConfig* p) {
   v.String("port", &p->port);
   v.Vector6("q_initial", &p->q_initial, Range::Closed(-M_PI, M_PI));
   v.Number("settle_s", &p->settle_s, Range::Closed(0, 60));
+  v.Integer("baud", &p->baud, 9600, 4000000);
+  v.Number("timeout_s", &p->timeout_s, {0, 1, true, false});
+  v.Integer("max_retries", &p->max_retries, 0, 10);
+  v.Number("state_period_s", &p->state_period_s, Range::Closed(0, 1));
+  v.Number("stale_command_s", &p->stale_command_s, {0, 3600, true, false});
+  v.Bool("torque_off_on_deactivate", &p->torque_off_on_deactivate);
 }
 
 template <class V>
@@ -221,6 +228,18 @@ void CheckScenario(const std::string& file, Scenario* s) {
   // files: defaults from the source tree, the rest relative to the scenario
   if (s->robot.model.empty()) s->robot.model = DefaultSceneModelPath();
   if (s->robot.urdf.empty()) s->robot.urdf = DefaultUrdfPath();
+  if (s->robot.backend == "hardware" && s->robot.port.empty()) {
+    throw ScenarioError(file + ": robot.port: expected the serial device of the Dynamixel bus");
+  }
+  if (s->robot.backend == "hardware" && s->render.enabled) {
+    throw ScenarioError(file +
+                        ": render.enabled: rendering needs the simulation, and robot.backend is "
+                        "hardware");
+  }
+  if (!SerialPort::IsSupportedBaud(s->robot.baud)) {
+    throw ScenarioError(file + ": robot.baud: expected one of " + SerialPort::SupportedBauds() +
+                        ", got " + std::to_string(s->robot.baud));
+  }
   if (s->master.source == "recorded") {
     if (s->master.recorded_file.empty()) {
       throw ScenarioError(file +
