@@ -9,6 +9,8 @@ add_library(teleop_app STATIC
   sources/recorded_trace.cc
   sources/simulated_stylus.cc
   cli/fk_command.cc
+  hardware/udp_stylus.cc
+  hardware/udp_stylus_datagram.cc
   model/source_tree.cc
   model/urdf_chain_loader.cc
   report/atomic_file.cc

@@ -19,6 +19,9 @@ packages=(
   # whose pkg-config links -llapack -lblas without depending on their dev packages)
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   coinor-libipopt-dev liblapack-dev libblas-dev
+  # the fuzz targets (tests/fuzz): clang++ builds them, libFuzzer's runtime ships in
+  # libclang-rt-14-dev on bookworm (the compiler-rt of clang 14)
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -69,6 +69,7 @@ add_executable(app_tests
   app/scene_test.cc
   app/seiko_ik_test.cc
   app/stylus_sources_test.cc
+  app/udp_stylus_test.cc
   app/udp_telemetry_test.cc
   app/urdf_chain_loader_test.cc
   app/wall_clock_pacer_test.cc
@@ -96,3 +97,6 @@ if(TELEOP_WITH_RENDER)
 endif()
 
 add_subdirectory(bench)
+
+# fuzz: libFuzzer targets built with clang++, each fuzzed briefly by ctest (label fuzz)
+add_subdirectory(fuzz)

@@ -1,5 +1,7 @@
 #include "app/run/run_rig.h"
 
+#include "app/hardware/udp_stylus.h"
+#include "app/run/wall_clock_pacer.h"
 #include "app/sim/mujoco_robot.h"
 #include "app/sources/faulty_link.h"
 #include "app/sources/recorded_trace.h"
@@ -20,6 +22,50 @@ void ReadServoModel(const mjModel& m, const SerialChain& chain, RunRig* rig) {
     rig->servo_stiffness_n_m_per_rad[i] = m.actuator_gainprm[mjNGAIN * actuator];
     rig->servo_damping_n_m_s_per_rad[i] = m.dof_damping[m.jnt_dofadr[joint]];
   }
+}
+
+// the intention (synthetic or recorded), moved by the operator hand under the force if enabled
+void AddSimulatedStylus(const MasterConfig& master, RunRig* rig) {
+  std::unique_ptr<SyntheticTrace> trace;
+  std::unique_ptr<StylusSource> recording;
+  if (master.source == "synthetic") {
+    trace = std::make_unique<SyntheticTrace>(master.synthetic);
+    // the filter figures compare with the intention; the operator hand's own motion is not noise
+    if (!master.operator_enabled) {
+      rig->intention = std::make_unique<SyntheticTrace>(master.synthetic);
+    }
+  } else {
+    recording = std::make_unique<RecordedTrace>(master.recorded_file);
+  }
+  rig->device = std::make_unique<SimulatedStylus>(
+      std::move(trace), std::move(recording),
+      master.operator_enabled ? &master.operator_hand : nullptr, HapticDeviceSpec{});
+}
+
+// a live peer over UDP: the simulation keeps pace with the wall clock so that the peer's samples
+// and the rendered force line up with real time; its counters go into the summary
+void AddUdpStylus(const UdpStylusConfig& config, MujocoRobot* sim, RunRig* rig) {
+  auto udp = std::make_unique<UdpStylus>(config);
+  const UdpStylus* stylus = udp.get();
+  rig->device = std::move(udp);
+  auto pacer = std::make_shared<WallClockPacer>();
+  rig->advance_to = [sim, pacer](double t_s) {
+    sim->Advance(t_s);
+    pacer->WaitUntil(t_s);
+  };
+  rig->device_figures = [stylus, pacer] {
+    const UdpStylusCounters& c = stylus->counters();
+    return Figures{{"udp.received", static_cast<double>(c.received)},
+                   {"udp.accepted", static_cast<double>(c.accepted)},
+                   {"udp.malformed", static_cast<double>(c.malformed)},
+                   {"udp.out_of_order", static_cast<double>(c.out_of_order)},
+                   {"udp.stale", static_cast<double>(c.stale)},
+                   {"udp.empty", static_cast<double>(c.empty)},
+                   {"udp.receive_errors", static_cast<double>(c.receive_errors)},
+                   {"udp.forces_sent", static_cast<double>(c.forces_sent)},
+                   {"udp.send_errors", static_cast<double>(c.send_errors)},
+                   {"pacer.overruns", static_cast<double>(pacer->overruns())}};
+  };
 }
 
 }  // namespace
@@ -45,26 +91,17 @@ RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
   rig.robot->Activate();
   ReadServoModel(rig.world->model(), chain, &rig);
 
-  // the stylus: an intention, optionally moved by the operator hand under the rendered force
+  // the stylus: a live peer, or an intention optionally moved by the operator hand
   const MasterConfig& master = scenario.master;
-  if (master.source == "touch" || master.source == "udp") {
+  if (master.source == "touch") {
     throw DeviceError("master.source: " + master.source +
                       ": this device backend is not part of this build yet");
   }
-  std::unique_ptr<SyntheticTrace> trace;
-  std::unique_ptr<StylusSource> recording;
-  if (master.source == "synthetic") {
-    trace = std::make_unique<SyntheticTrace>(master.synthetic);
-    // the filter figures compare with the intention; the operator hand's own motion is not noise
-    if (!master.operator_enabled) {
-      rig.intention = std::make_unique<SyntheticTrace>(master.synthetic);
-    }
+  if (master.source == "udp") {
+    AddUdpStylus(master.udp, sim, &rig);
   } else {
-    recording = std::make_unique<RecordedTrace>(master.recorded_file);
+    AddSimulatedStylus(master, &rig);
   }
-  rig.device = std::make_unique<SimulatedStylus>(
-      std::move(trace), std::move(recording),
-      master.operator_enabled ? &master.operator_hand : nullptr, HapticDeviceSpec{});
 
   // the link from the device, with its faults
   FaultyLinkParams faults;

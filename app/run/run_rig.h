@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "app/hardware/device_error.h"
+#include "app/run/run_metrics.h"
 #include "app/scenario/scenario.h"
 #include "app/sim/mujoco_world.h"
 #include "core/haptics/haptic_device.h"
@@ -19,8 +20,11 @@ namespace teleop::app {
 struct RunRig {
   std::unique_ptr<MujocoWorld> world;  ///< simulation only
   std::unique_ptr<RobotBackend> robot;
-  /// Advances the world (simulation) or waits for the wall clock (hardware) until t_s.
+  /// Advances the world until t_s; with a live device it then waits for the wall clock too.
   std::function<void(double t_s)> advance_to;
+  /// Figures a live device adds to the summary once the run is over (the UDP stylus's counters,
+  /// the pacer's overruns); empty when there are none.
+  std::function<Figures()> device_figures;
   std::unique_ptr<HapticDevice> device;  ///< receives the force
   std::unique_ptr<StylusSource> link;    ///< reads through the link faults (or the device)
   StylusSource* stylus{nullptr};         ///< what the pipeline reads: link or device

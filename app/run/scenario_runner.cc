@@ -132,6 +132,10 @@ Figures Simulate(const Scenario& scenario, const SerialChain& chain, CsvLogWrite
     figures.push_back({"render.frames", static_cast<double>(video->frames())});
     figures.push_back({"render.fps", render_s > 0 ? video->frames() / render_s : 0.0});
   }
+  if (rig.device_figures) {
+    const Figures device = rig.device_figures();
+    figures.insert(figures.end(), device.begin(), device.end());
+  }
   return figures;
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/hardware/udp_stylus.h"
 #include "core/command/time_profile.h"
 #include "core/filter/one_euro_filter.h"
 #include "core/haptics/passivity_observer.h"
@@ -39,6 +40,9 @@ struct MasterConfig {
   std::string recorded_file;     ///< CSV for source: recorded
   bool operator_enabled{false};  ///< hand model: the feedback force moves the stylus
   OperatorHandParams operator_hand;
+  /// source: udp: the address and port to listen on and when a sample is too old (the device
+  /// spec stays the Touch's); the run is then paced on the wall clock
+  UdpStylusConfig udp;
 };
 
 struct MappingConfig {

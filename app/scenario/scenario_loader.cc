@@ -98,6 +98,11 @@ void VisitFields(V& v, MasterConfig* p) {
     s.Bool("enabled", &p->operator_enabled);
     VisitFields(s, &p->operator_hand);
   });
+  v.Section("udp", [&](V& s) {
+    s.String("address", &p->udp.address);       // an IPv4 literal, checked by UdpStylusConfig
+    s.Integer("port", &p->udp.port, 1, 65535);  // not 0 (an OS-picked port): no peer could know it
+    s.Number("stale_after_s", &p->udp.stale_after_s, {0, 10, true, false});
+  });
 }
 
 template <class V>
@@ -234,6 +239,7 @@ void CheckScenario(const std::string& file, Scenario* s) {
   Check(file, "filter", s->filter.params.Validate());
   Check(file, "master.synthetic", s->master.synthetic.Validate());
   Check(file, "master.operator", s->master.operator_hand.Validate());
+  Check(file, "master.udp", s->master.udp.Validate());
   Check(file, "command", s->command.profile.Validate());
   // the coupling renders through the mapping's rotation and force scale
   s->haptics.coupling.R_BD = s->mapping.params.R_BD;
@@ -335,6 +341,16 @@ const std::vector<std::string>& KnownMetrics() {
       "filter.lag_s",
       "timing.tick_us_p50",
       "timing.tick_us_p99",
+      "udp.received",
+      "udp.accepted",
+      "udp.malformed",
+      "udp.out_of_order",
+      "udp.stale",
+      "udp.empty",
+      "udp.receive_errors",
+      "udp.forces_sent",
+      "udp.send_errors",
+      "pacer.overruns",
   };
   return metrics;
 }
