@@ -17,6 +17,8 @@ add_library(teleop_app STATIC
   hardware/dynamixel_bus.cc
   hardware/dynamixel_robot.cc
   hardware/serial_port.cc
+  hardware/udp_stylus.cc
+  hardware/udp_stylus_datagram.cc
   model/source_tree.cc
   model/urdf_chain_loader.cc
   report/atomic_file.cc

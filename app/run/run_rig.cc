@@ -1,6 +1,7 @@
 #include "app/run/run_rig.h"
 
 #include "app/hardware/dynamixel_robot.h"
+#include "app/hardware/udp_stylus.h"
 #include "app/run/wall_clock_pacer.h"
 #include "app/sim/mujoco_robot.h"
 #include "app/sources/faulty_link.h"
@@ -47,8 +48,57 @@ void MakeHardwareArm(const Scenario& scenario, const SerialChain& chain, RunRig*
   rig->robot->Configure();
   rig->robot->Activate();
   // the loop runs on the wall clock: the arm moves in real time
-  auto pacer = std::make_shared<WallClockPacer>();
-  rig->advance_to = [pacer](double t_s) { pacer->WaitUntil(t_s); };
+  rig->pacer = std::make_shared<WallClockPacer>();
+  rig->advance_to = [pacer = rig->pacer](double t_s) { pacer->WaitUntil(t_s); };
+}
+
+// a live master device: the simulation keeps pace with the wall clock so that the device's samples
+// and the rendered force line up with real time (the real arm already does)
+void PaceOnWallClock(RunRig* rig) {
+  if (rig->pacer) return;
+  rig->pacer = std::make_shared<WallClockPacer>();
+  rig->advance_to = [advance = rig->advance_to, pacer = rig->pacer](double t_s) {
+    advance(t_s);
+    pacer->WaitUntil(t_s);
+  };
+}
+
+// the intention (synthetic or recorded), moved by the operator hand under the force if enabled
+void AddSimulatedStylus(const MasterConfig& master, RunRig* rig) {
+  std::unique_ptr<SyntheticTrace> trace;
+  std::unique_ptr<StylusSource> recording;
+  if (master.source == "synthetic") {
+    trace = std::make_unique<SyntheticTrace>(master.synthetic);
+    // the filter figures compare with the intention; the operator hand's own motion is not noise
+    if (!master.operator_enabled) {
+      rig->intention = std::make_unique<SyntheticTrace>(master.synthetic);
+    }
+  } else {
+    recording = std::make_unique<RecordedTrace>(master.recorded_file);
+  }
+  rig->device = std::make_unique<SimulatedStylus>(
+      std::move(trace), std::move(recording),
+      master.operator_enabled ? &master.operator_hand : nullptr, HapticDeviceSpec{});
+}
+
+// a live peer over UDP; its counters go into the summary
+void AddUdpStylus(const UdpStylusConfig& config, RunRig* rig) {
+  auto udp = std::make_unique<UdpStylus>(config);
+  const UdpStylus* stylus = udp.get();
+  rig->device = std::move(udp);
+  PaceOnWallClock(rig);
+  rig->device_figures = [stylus] {
+    const UdpStylusCounters& c = stylus->counters();
+    return Figures{{"udp.received", static_cast<double>(c.received)},
+                   {"udp.accepted", static_cast<double>(c.accepted)},
+                   {"udp.malformed", static_cast<double>(c.malformed)},
+                   {"udp.out_of_order", static_cast<double>(c.out_of_order)},
+                   {"udp.stale", static_cast<double>(c.stale)},
+                   {"udp.empty", static_cast<double>(c.empty)},
+                   {"udp.receive_errors", static_cast<double>(c.receive_errors)},
+                   {"udp.forces_sent", static_cast<double>(c.forces_sent)},
+                   {"udp.send_errors", static_cast<double>(c.send_errors)}};
+  };
 }
 
 }  // namespace
@@ -74,26 +124,17 @@ RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
     ReadServoModel(rig.world->model(), chain, &rig);
   }
 
-  // the stylus: an intention, optionally moved by the operator hand under the rendered force
+  // the stylus: a live peer, or an intention optionally moved by the operator hand
   const MasterConfig& master = scenario.master;
-  if (master.source == "touch" || master.source == "udp") {
+  if (master.source == "touch") {
     throw DeviceError("master.source: " + master.source +
                       ": this device backend is not part of this build yet");
   }
-  std::unique_ptr<SyntheticTrace> trace;
-  std::unique_ptr<StylusSource> recording;
-  if (master.source == "synthetic") {
-    trace = std::make_unique<SyntheticTrace>(master.synthetic);
-    // the filter figures compare with the intention; the operator hand's own motion is not noise
-    if (!master.operator_enabled) {
-      rig.intention = std::make_unique<SyntheticTrace>(master.synthetic);
-    }
+  if (master.source == "udp") {
+    AddUdpStylus(master.udp, &rig);
   } else {
-    recording = std::make_unique<RecordedTrace>(master.recorded_file);
+    AddSimulatedStylus(master, &rig);
   }
-  rig.device = std::make_unique<SimulatedStylus>(
-      std::move(trace), std::move(recording),
-      master.operator_enabled ? &master.operator_hand : nullptr, HapticDeviceSpec{});
 
   // the link from the device, with its faults
   FaultyLinkParams faults;

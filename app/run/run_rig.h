@@ -7,6 +7,8 @@
 #include <memory>
 
 #include "app/hardware/device_error.h"
+#include "app/run/run_metrics.h"
+#include "app/run/wall_clock_pacer.h"
 #include "app/scenario/scenario.h"
 #include "app/sim/mujoco_world.h"
 #include "core/haptics/haptic_device.h"
@@ -19,8 +21,14 @@ namespace teleop::app {
 struct RunRig {
   std::unique_ptr<MujocoWorld> world;  ///< simulation only
   std::unique_ptr<RobotBackend> robot;
-  /// Advances the world (simulation) or waits for the wall clock (hardware) until t_s.
+  /// Advances the world until t_s; with a live device it then waits for the wall clock too.
   std::function<void(double t_s)> advance_to;
+  /// Figures a live device adds to the summary once the run is over (the UDP stylus's counters,
+  /// the pacer's overruns); empty when there are none.
+  std::function<Figures()> device_figures;
+  /// Paces the loop on the wall clock when a live device is in it (real arm, Touch, UDP); null
+  /// for a simulated run, which runs as fast as it can.
+  std::shared_ptr<WallClockPacer> pacer;
   std::unique_ptr<HapticDevice> device;  ///< receives the force
   std::unique_ptr<StylusSource> link;    ///< reads through the link faults (or the device)
   StylusSource* stylus{nullptr};         ///< what the pipeline reads: link or device

@@ -105,6 +105,11 @@ void VisitFields(V& v, MasterConfig* p) {
     s.Bool("enabled", &p->operator_enabled);
     VisitFields(s, &p->operator_hand);
   });
+  v.Section("udp", [&](V& s) {
+    s.String("address", &p->udp.address);       // an IPv4 literal, checked by UdpStylusConfig
+    s.Integer("port", &p->udp.port, 1, 65535);  // not 0 (an OS-picked port): no peer could know it
+    s.Number("stale_after_s", &p->udp.stale_after_s, {0, 10, true, false});
+  });
 }
 
 template <class V>
@@ -277,6 +282,7 @@ void CheckScenario(const std::string& file, Scenario* s) {
   Check(file, "filter", s->filter.params.Validate());
   Check(file, "master.synthetic", s->master.synthetic.Validate());
   Check(file, "master.operator", s->master.operator_hand.Validate());
+  Check(file, "master.udp", s->master.udp.Validate());
   Check(file, "command", s->command.profile.Validate());
   s->ik.seiko.dt_s = 1.0 / r.haptic_hz;
   if (s->ik.solver == "seiko") {
@@ -392,6 +398,16 @@ const std::vector<std::string>& KnownMetrics() {
       "seiko.steady_ticks",
       "seiko.steady_force_error_n",
       "seiko.steady_force_excess_n",
+      "udp.received",
+      "udp.accepted",
+      "udp.malformed",
+      "udp.out_of_order",
+      "udp.stale",
+      "udp.empty",
+      "udp.receive_errors",
+      "udp.forces_sent",
+      "udp.send_errors",
+      "pacer.overruns",
   };
   return metrics;
 }

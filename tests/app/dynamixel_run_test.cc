@@ -3,6 +3,8 @@
 // and a render request.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -90,7 +92,10 @@ TEST(DynamixelRunTest, AHardwareRunOnTheEmulatedBusWritesWhatASimulatedRunWrites
   }
   EXPECT_EQ(FirstLine(hw_out + "/log.csv"), FirstLine(sim_out + "/log.csv"));
   const std::string summary = Slurp(hw_out + "/summary.json");
-  EXPECT_EQ(Keys(summary), Keys(Slurp(sim_out + "/summary.json")));
+  // the same figures, plus the wall-clock pacer's group that every live run has
+  std::vector<std::string> live = Keys(Slurp(sim_out + "/summary.json"));
+  live.insert(std::find(live.begin(), live.end(), "variants"), {"pacer", "overruns"});
+  EXPECT_EQ(Keys(summary), live);
   EXPECT_EQ(Number(summary, "ticks"), 300.0);
   // paced on the wall clock: the run cannot be faster than real time
   EXPECT_LE(Number(summary, "real_time_factor"), 1.01);
