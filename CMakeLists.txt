@@ -5,6 +5,7 @@ project(teleop_testbed VERSION 0.1.0 LANGUAGES CXX)
 option(TELEOP_BUILD_TESTS "Build the GoogleTest suite and the benchmarks" ON)
 option(TELEOP_STRICT "Treat compiler warnings as errors" OFF)
 option(TELEOP_WITH_RENDER "Off-screen video with OSMesa and ffmpeg" ON)
+option(TELEOP_WITH_OPENHAPTICS "Geomagic Touch backend through the OpenHaptics HD API" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -26,6 +27,21 @@ find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+
+# OpenHaptics (3D Systems; not in Debian): HD/hd.h and libHD, for master.source: touch
+if(TELEOP_WITH_OPENHAPTICS)
+  find_path(OPENHAPTICS_INCLUDE_DIR HD/hd.h HINTS ENV OH_SDK_BASE PATH_SUFFIXES include)
+  find_library(OPENHAPTICS_HD_LIBRARY HD HINTS ENV OH_SDK_BASE PATH_SUFFIXES lib lib64)
+  if(NOT OPENHAPTICS_INCLUDE_DIR OR NOT OPENHAPTICS_HD_LIBRARY)
+    message(FATAL_ERROR
+      "TELEOP_WITH_OPENHAPTICS=ON, but OpenHaptics was not found "
+      "(HD/hd.h: ${OPENHAPTICS_INCLUDE_DIR}; libHD: ${OPENHAPTICS_HD_LIBRARY}). "
+      "Install the OpenHaptics Developer Edition and the Touch driver from 3D Systems, or point "
+      "-DOPENHAPTICS_INCLUDE_DIR=<dir with HD/hd.h> and -DOPENHAPTICS_HD_LIBRARY=<libHD> at them; "
+      "or configure with -DTELEOP_WITH_OPENHAPTICS=OFF to build without the Touch.")
+  endif()
+  message(STATUS "OpenHaptics: ${OPENHAPTICS_INCLUDE_DIR}, ${OPENHAPTICS_HD_LIBRARY}")
+endif()
 
 # one warning policy for every target of ours
 add_library(teleop_warnings INTERFACE)

@@ -49,5 +49,13 @@ else()
   target_sources(teleop_app PRIVATE run/video_recording_disabled.cc)
 endif()
 
+# the Geomagic Touch through OpenHaptics; without it master.source: touch is a clear error
+if(TELEOP_WITH_OPENHAPTICS)
+  target_sources(teleop_app PRIVATE hardware/touch_device.cc)
+  target_include_directories(teleop_app PRIVATE ${OPENHAPTICS_INCLUDE_DIR})
+  target_link_libraries(teleop_app PRIVATE ${OPENHAPTICS_HD_LIBRARY})
+  target_compile_definitions(teleop_app PUBLIC TELEOP_HAVE_OPENHAPTICS=1)
+endif()
+
 add_executable(teleop main.cc)
 target_link_libraries(teleop PRIVATE teleop_app teleop_warnings)

@@ -57,6 +57,7 @@ add_executable(app_tests
   app/static_derivatives_mujoco_test.cc
   app/filter_command_test.cc
   app/kdl_agreement_test.cc
+  app/latest_value_test.cc
   app/model_agreement_test.cc
   app/mujoco_robot_test.cc
   app/mujoco_world_test.cc
@@ -78,6 +79,21 @@ target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(app_tests PRIVATE teleop_app teleop_test_support teleop_kdl_support
   teleop_ipopt_support GTest::gtest_main teleop_warnings)
 gtest_discover_tests(app_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+
+# the Touch backend (app/hardware/touch_device.cc) compiled against an emulator of the OpenHaptics
+# HD API, always, so CI checks the real backend code without OpenHaptics installed
+add_library(openhaptics_emulator STATIC support/openhaptics_emulator/hd_emulator.cc)
+target_include_directories(openhaptics_emulator PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/openhaptics_emulator)
+target_link_libraries(openhaptics_emulator PUBLIC Threads::Threads PRIVATE teleop_warnings)
+add_executable(touch_tests
+  app/touch_device_test.cc
+  ${PROJECT_SOURCE_DIR}/app/hardware/touch_device.cc
+)
+target_include_directories(touch_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(touch_tests PRIVATE openhaptics_emulator teleop_core teleop_test_support
+  GTest::gtest_main teleop_warnings)
+gtest_discover_tests(touch_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 
 # integration: the shipped scenarios run headless, judged on summary and log
 add_executable(integration_tests
