@@ -1,6 +1,10 @@
 #include "app/run/run_rig.h"
 
 #include "app/sim/mujoco_robot.h"
+#ifdef TELEOP_HAVE_OPENHAPTICS
+#include "app/hardware/touch_device.h"
+#include "app/run/wall_clock_pacer.h"
+#endif
 #include "app/sources/faulty_link.h"
 #include "app/sources/recorded_trace.h"
 #include "app/sources/simulated_stylus.h"
@@ -20,6 +24,25 @@ void ReadServoModel(const mjModel& m, const SerialChain& chain, RunRig* rig) {
     rig->servo_stiffness_n_m_per_rad[i] = m.actuator_gainprm[mjNGAIN * actuator];
     rig->servo_damping_n_m_s_per_rad[i] = m.dof_damping[m.jnt_dofadr[joint]];
   }
+}
+
+// master.source: touch, the real stylus in the operator's hand (so master.operator, a model of
+// that hand, is unused); the run then keeps pace with the wall clock
+void AttachTouchDevice(RunRig* rig) {
+#ifdef TELEOP_HAVE_OPENHAPTICS
+  rig->device = std::make_unique<TouchDevice>(TouchDeviceConfig{});
+  // step the simulation, then wait for real time to catch up
+  auto pacer = std::make_shared<WallClockPacer>();
+  rig->advance_to = [advance = std::move(rig->advance_to), pacer](double t_s) {
+    advance(t_s);
+    pacer->WaitUntil(t_s);
+  };
+#else
+  (void)rig;
+  throw DeviceError(
+      "master.source: touch: this build has no OpenHaptics; install OpenHaptics and configure "
+      "with -DTELEOP_WITH_OPENHAPTICS=ON");
+#endif
 }
 
 }  // namespace
@@ -47,7 +70,8 @@ RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
 
   // the stylus: an intention, optionally moved by the operator hand under the rendered force
   const MasterConfig& master = scenario.master;
-  if (master.source == "touch" || master.source == "udp") {
+  if (master.source == "touch") AttachTouchDevice(&rig);
+  if (master.source == "udp") {
     throw DeviceError("master.source: " + master.source +
                       ": this device backend is not part of this build yet");
   }
@@ -59,12 +83,14 @@ RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
     if (!master.operator_enabled) {
       rig.intention = std::make_unique<SyntheticTrace>(master.synthetic);
     }
-  } else {
+  } else if (master.source == "recorded") {
     recording = std::make_unique<RecordedTrace>(master.recorded_file);
   }
-  rig.device = std::make_unique<SimulatedStylus>(
-      std::move(trace), std::move(recording),
-      master.operator_enabled ? &master.operator_hand : nullptr, HapticDeviceSpec{});
+  if (!rig.device) {
+    rig.device = std::make_unique<SimulatedStylus>(
+        std::move(trace), std::move(recording),
+        master.operator_enabled ? &master.operator_hand : nullptr, HapticDeviceSpec{});
+  }
 
   // the link from the device, with its faults
   FaultyLinkParams faults;

@@ -182,5 +182,20 @@ TEST(CliSeikoTest, BadOrImpossibleRequests) {
   EXPECT_NE(far.err.find("cannot reach"), std::string::npos) << far.err;
 }
 
+TEST(CliRunTest, TouchWithoutOpenHapticsSaysHowToGetIt) {
+#ifdef TELEOP_HAVE_OPENHAPTICS
+  GTEST_SKIP() << "this build has OpenHaptics; touch_tests covers the backend";
+#else
+  const std::string scenario = SourceTreeRoot() + "/scenarios/free_motion.yaml";
+  const CliResult r = RunTeleop({"run", scenario, "--out", ::testing::TempDir() + "/cli_touch",
+                                 "--quiet", "--set", "master.source=touch"});
+  EXPECT_EQ(r.code, kExitDeviceError);
+  EXPECT_EQ(r.err,
+            "teleop run: master.source: touch: this build has no OpenHaptics; install OpenHaptics "
+            "and configure with -DTELEOP_WITH_OPENHAPTICS=ON\n");
+  EXPECT_TRUE(r.out.empty()) << r.out;
+#endif
+}
+
 }  // namespace
 }  // namespace teleop::app
