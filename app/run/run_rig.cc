@@ -4,6 +4,9 @@
 #include "app/hardware/udp_stylus.h"
 #include "app/run/wall_clock_pacer.h"
 #include "app/sim/mujoco_robot.h"
+#ifdef TELEOP_HAVE_OPENHAPTICS
+#include "app/hardware/touch_device.h"
+#endif
 #include "app/sources/faulty_link.h"
 #include "app/sources/recorded_trace.h"
 #include "app/sources/simulated_stylus.h"
@@ -101,6 +104,20 @@ void AddUdpStylus(const UdpStylusConfig& config, RunRig* rig) {
   };
 }
 
+// master.source: touch, the real stylus in the operator's hand (so master.operator, a model of
+// that hand, is unused)
+void AttachTouchDevice(RunRig* rig) {
+#ifdef TELEOP_HAVE_OPENHAPTICS
+  rig->device = std::make_unique<TouchDevice>(TouchDeviceConfig{});
+  PaceOnWallClock(rig);
+#else
+  (void)rig;
+  throw DeviceError(
+      "master.source: touch: this build has no OpenHaptics; install OpenHaptics and configure "
+      "with -DTELEOP_WITH_OPENHAPTICS=ON");
+#endif
+}
+
 }  // namespace
 
 RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
@@ -127,10 +144,8 @@ RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
   // the stylus: a live peer, or an intention optionally moved by the operator hand
   const MasterConfig& master = scenario.master;
   if (master.source == "touch") {
-    throw DeviceError("master.source: " + master.source +
-                      ": this device backend is not part of this build yet");
-  }
-  if (master.source == "udp") {
+    AttachTouchDevice(&rig);
+  } else if (master.source == "udp") {
     AddUdpStylus(master.udp, &rig);
   } else {
     AddSimulatedStylus(master, &rig);

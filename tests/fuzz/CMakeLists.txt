@@ -72,7 +72,5 @@ endfunction()
 
 # the UDP stylus datagrams, both directions (app/hardware/udp_stylus_datagram.h)
 teleop_add_fuzz_target(udp_stylus_datagram app/hardware/udp_stylus_datagram.cc)
-# the Dynamixel Protocol 2.0 status packet decoder, once app/hardware/dynamixel_protocol.cc is in:
-#   teleop_add_fuzz_target(dynamixel_protocol app/hardware/dynamixel_protocol.cc)
-# with its driver tests/fuzz/dynamixel_protocol_fuzz.cc calling FuzzDecodeStatus and a few valid
-# status packets in tests/fuzz/corpus/dynamixel_protocol/.
+# the Dynamixel Protocol 2.0 decoders; seeds are worked examples of hardware.md §3.3
+teleop_add_fuzz_target(dynamixel_protocol app/hardware/dynamixel_protocol.cc)
