@@ -106,11 +106,12 @@ void AddUdpStylus(const UdpStylusConfig& config, RunRig* rig) {
 
 // master.source: touch, the real stylus in the operator's hand (so master.operator, a model of
 // that hand, is unused)
-void AttachTouchDevice(RunRig* rig) {
+void AttachTouchDevice(const TouchDeviceConfig& config, RunRig* rig) {
 #ifdef TELEOP_HAVE_OPENHAPTICS
-  rig->device = std::make_unique<TouchDevice>(TouchDeviceConfig{});
+  rig->device = std::make_unique<TouchDevice>(config);
   PaceOnWallClock(rig);
 #else
+  (void)config;
   (void)rig;
   throw DeviceError(
       "master.source: touch: this build has no OpenHaptics; install OpenHaptics and configure "
@@ -144,7 +145,7 @@ RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
   // the stylus: a live peer, or an intention optionally moved by the operator hand
   const MasterConfig& master = scenario.master;
   if (master.source == "touch") {
-    AttachTouchDevice(&rig);
+    AttachTouchDevice(master.touch, &rig);
   } else if (master.source == "udp") {
     AddUdpStylus(master.udp, &rig);
   } else {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/hardware/touch_device.h"
 #include "app/hardware/udp_stylus.h"
 #include "core/command/time_profile.h"
 #include "core/filter/one_euro_filter.h"
@@ -53,6 +54,9 @@ struct MasterConfig {
   /// source: udp: the address and port to listen on and when a sample is too old (the device
   /// spec stays the Touch's); the run is then paced on the wall clock
   UdpStylusConfig udp;
+  /// source: touch (a build with OpenHaptics): the device name from Touch_Setup (empty: the
+  /// default device), when a sample or a force is too old, how long to wait for calibration
+  TouchDeviceConfig touch;
 };
 
 struct MappingConfig {

@@ -110,6 +110,11 @@ void VisitFields(V& v, MasterConfig* p) {
     s.Integer("port", &p->udp.port, 1, 65535);  // not 0 (an OS-picked port): no peer could know it
     s.Number("stale_after_s", &p->udp.stale_after_s, {0, 10, true, false});
   });
+  v.Section("touch", [&](V& s) {
+    s.String("device", &p->touch.device_name);  // empty: OpenHaptics' default device
+    s.Number("stale_after_s", &p->touch.stale_after_s, {0, 10, true, false});
+    s.Number("calibration_wait_s", &p->touch.calibration_wait_s, Range::Closed(0, 600));
+  });
 }
 
 template <class V>

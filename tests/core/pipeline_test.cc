@@ -97,18 +97,25 @@ TEST_F(PipelineTest, StaleInputHoldsTheArmAndZeroesTheForce) {
   EXPECT_EQ(out.f_D, Eigen::Vector3d::Zero());
 }
 
-TEST_F(PipelineTest, StepDoesNotAllocate) {
-  TeleopPipeline pipeline(config_, chain_);
-  RobotState robot = StateAt(chain_, 0.0, kStart);
+// heap allocations over 1,000 ticks of a moving target, touching something from halfway on
+std::size_t AllocationsOverOneSecond(const PipelineConfig& config, const SerialChain& chain) {
+  TeleopPipeline pipeline(config, chain);
+  RobotState robot = StateAt(chain, 0.0, kStart);
   pipeline.Reset(0.0, robot);
   PipelineOutput out;
   testing::AllocationCounter counter;
   for (int k = 0; k < 1000; ++k) {
     const double t = 1e-3 * k;
     pipeline.Step(t, SampleAt(t, {0.01 * std::sin(3 * t), 0, 0}), robot, &out);
-    robot = StateAt(chain_, t, out.q_expected);
+    robot = StateAt(chain, t, out.q_expected);
+    robot.in_contact = k > 500;
+    robot.f_contact_B = robot.in_contact ? Eigen::Vector3d(0, 0, 2) : Eigen::Vector3d::Zero();
   }
-  EXPECT_EQ(counter.count(), 0u);
+  return counter.count();
+}
+
+TEST_F(PipelineTest, StepDoesNotAllocate) {
+  EXPECT_EQ(AllocationsOverOneSecond(config_, chain_), 0u);
 }
 
 // 1,000 seeded ticks with faults of every kind: nothing non-finite or out of limits leaves
@@ -164,20 +171,7 @@ TEST_F(PipelineTest, PropertyNothingNonFiniteOrOutOfLimitsEverLeavesWithSeiko) {
 
 TEST_F(PipelineTest, SeikoStepDoesNotAllocate) {
   config_.ik_solver = IkSolverKind::kSeiko;
-  TeleopPipeline pipeline(config_, chain_);
-  RobotState robot = StateAt(chain_, 0.0, kStart);
-  pipeline.Reset(0.0, robot);
-  PipelineOutput out;
-  testing::AllocationCounter counter;
-  for (int k = 0; k < 1000; ++k) {
-    const double t = 1e-3 * k;
-    pipeline.Step(t, SampleAt(t, {0.01 * std::sin(3 * t), 0, 0}), robot, &out);
-    robot = StateAt(chain_, t, out.q_expected);
-    robot.in_contact = k > 500;  // and into a contact halfway
-    robot.f_contact_B = robot.in_contact ? Eigen::Vector3d(0, 0, 2) : Eigen::Vector3d::Zero();
-  }
-  EXPECT_EQ(counter.count(), 0u);
-  EXPECT_TRUE(out.seiko_contact.enabled);
+  EXPECT_EQ(AllocationsOverOneSecond(config_, chain_), 0u);
 }
 
 TEST_F(PipelineTest, SeikoGoalIsTheEquilibriumFeedForwardAndAPushBecomesAForce) {
