@@ -1,16 +1,26 @@
 #pragma once
-/// Test input files: `text` written to `name` in the test's temporary directory.
+/// Test input files: `text` written to `name` in a directory of the running test's own (ctest runs
+/// tests in parallel processes, so two tests writing "bad.yaml" must not share one file).
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 
 namespace teleop::testing {
 
-/// Returns the path of the written file.
+/// Returns the path of the written file: <gtest TempDir>/<suite>.<test>/<name>.
 inline std::string WriteTempFile(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  std::string dir = ::testing::TempDir() + "/teleop";
+  if (const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info()) {
+    dir += std::string("/") + test->test_suite_name() + "." + test->name();
+  }
+  for (char& c : dir) {
+    if (c == '<' || c == '>' || c == ' ') c = '_';  // typed and parameterised test names
+  }
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/" + name;
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }
