@@ -6,6 +6,11 @@ JointVector GravityTorques(const SerialChain& chain, const JointVector& q,
                            const Eigen::Vector3d& gravity_B) {
   ChainFrames frames;
   chain.ComputeFrames(q, &frames);
+  return GravityTorques(chain, frames, gravity_B);
+}
+
+JointVector GravityTorques(const SerialChain& chain, const ChainFrames& frames,
+                           const Eigen::Vector3d& gravity_B) {
   // each body's weight and where it acts
   std::array<Eigen::Vector3d, kNumArmJoints> weight, p_BC;
   for (int i = 0; i < kNumArmJoints; ++i) {

@@ -17,5 +17,8 @@ inline const Eigen::Vector3d kGravity_B{0.0, 0.0, -9.81};
 /// g(q) [N·m] for the gravity vector `gravity_B` expressed in B.
 JointVector GravityTorques(const SerialChain& chain, const JointVector& q,
                            const Eigen::Vector3d& gravity_B = kGravity_B);
+/// The same from frames already computed at q (SerialChain::ComputeFrames).
+JointVector GravityTorques(const SerialChain& chain, const ChainFrames& frames,
+                           const Eigen::Vector3d& gravity_B = kGravity_B);
 
 }  // namespace teleop

@@ -75,12 +75,10 @@ Status SeikoIk::Step(const Eigen::Isometry3d& X_BE_target, const SeikoContact& c
   ChainFrames frames;
   chain_.ComputeFrames(q_d_, &frames);
   const Eigen::Isometry3d& X_BE = frames.X_BE;
-  Eigen::Isometry3d X_unused;
-  Jacobian6d J;
-  chain_.ForwardAndJacobian(q_d_, &X_unused, &J);
+  const Jacobian6d J = chain_.Jacobian(frames);
   const PointJacobian3d J_p = J.topRows<3>();
   const Eigen::Vector3d F_B = R_BC_ * lambda_C_;
-  const JointVector g = GravityTorques(chain_, q_d_);
+  const JointVector g = GravityTorques(chain_, frames);
   const Matrix6d G = GravityJacobian(chain_, frames);
   const Matrix6d K_F = ContactForceJacobian(chain_, frames, Eigen::Vector3d::Zero(), F_B);
 
@@ -203,9 +201,10 @@ Status SeikoIk::Step(const Eigen::Isometry3d& X_BE_target, const SeikoContact& c
   const JointVector tau_d = tau0 + A_tau * x_;
   q_d_ = (q_d_ + x_.head<6>()).cwiseMax(chain_.lower_limits()).cwiseMin(chain_.upper_limits());
   lambda_C_ += x_.tail<3>();
-  const Eigen::Vector3d F_new = R_BC_ * lambda_C_;
-  const JointVector residual = GravityTorques(chain_, q_d_) - tau_d -
-                               ContactTorques(chain_, q_d_, Eigen::Vector3d::Zero(), F_new);
+  chain_.ComputeFrames(q_d_, &frames);
+  const JointVector residual =
+      GravityTorques(chain_, frames) - tau_d -
+      ContactTorques(chain_, frames, Eigen::Vector3d::Zero(), R_BC_ * lambda_C_);
   out->q_d = q_d_;
   out->tau_d = tau_d;
   out->lambda_C = lambda_C_;

@@ -102,18 +102,24 @@ Eigen::Isometry3d SerialChain::Forward(const JointVector& q) const {
   return frames.X_BE;
 }
 
+Jacobian6d SerialChain::Jacobian(const ChainFrames& frames) const {
+  const Eigen::Vector3d p_BE = frames.X_BE.translation();
+  // column i: [z_i × (p_BE − o_i); z_i] with z_i the joint axis and o_i a point on it, in B
+  Jacobian6d J;
+  for (int i = 0; i < kNumArmJoints; ++i) {
+    const Eigen::Vector3d z = frames.X_BJ[i].linear() * joints_[i].axis_J;
+    const Eigen::Vector3d r = p_BE - frames.X_BJ[i].translation();
+    J.block<3, 1>(0, i) = z.cross(r);
+    J.block<3, 1>(3, i) = z;
+  }
+  return J;
+}
+
 void SerialChain::ForwardAndJacobian(const JointVector& q, Eigen::Isometry3d* X_BE,
                                      Jacobian6d* J) const {
   ChainFrames frames;
   ComputeFrames(q, &frames);
-  const Eigen::Vector3d p_BE = frames.X_BE.translation();
-  // column i: [z_i × (p_BE − o_i); z_i] with z_i the joint axis and o_i a point on it, in B
-  for (int i = 0; i < kNumArmJoints; ++i) {
-    const Eigen::Vector3d z = frames.X_BJ[i].linear() * joints_[i].axis_J;
-    const Eigen::Vector3d r = p_BE - frames.X_BJ[i].translation();
-    J->block<3, 1>(0, i) = z.cross(r);
-    J->block<3, 1>(3, i) = z;
-  }
+  *J = Jacobian(frames);
   *X_BE = frames.X_BE;
 }
 

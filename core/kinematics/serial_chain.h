@@ -59,6 +59,8 @@ class SerialChain {
 
   /// All joint frames and the tip; the building block for gravity and contact derivatives.
   void ComputeFrames(const JointVector& q, ChainFrames* frames) const;
+  /// The geometric Jacobian from frames already computed at q (no FK pass of its own).
+  Jacobian6d Jacobian(const ChainFrames& frames) const;
 
   const std::array<RevoluteJoint, kNumArmJoints>& joints() const { return joints_; }
   const RevoluteJoint& joint(int i) const { return joints_[i]; }

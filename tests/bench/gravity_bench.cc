@@ -49,14 +49,14 @@ void BM_ContactForceJacobian(benchmark::State& state) {
 BENCHMARK(BM_ContactForceJacobian);
 
 void BM_AllFromOneFkPass(benchmark::State& state) {
-  // what one SEIKO tick needs: g (per-joint call), J_p, J_pᵀF, G and K_F at the same q
+  // what one SEIKO tick needs: g, J_p, J_pᵀF, G and K_F at the same q
   const auto& q = Configs();
   std::size_t i = 0;
   ChainFrames frames;
   for (auto _ : state) {
     const JointVector& qi = q[i++ % kNumConfigs];
     Chain().ComputeFrames(qi, &frames);
-    JointVector g = GravityTorques(Chain(), qi);
+    JointVector g = GravityTorques(Chain(), frames);
     PointJacobian3d J_p = PointJacobian(Chain(), frames, kContactPoint_E);
     JointVector tau = J_p.transpose() * kContactForce_B;
     Matrix6d G = GravityJacobian(Chain(), frames);
