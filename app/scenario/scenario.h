@@ -85,7 +85,7 @@ struct IkConfig {
   bool gravity_compensation{true};    ///< add K⁻¹·g(q) to the servo goals
   bool velocity_compensation{false};  ///< add K⁻¹·D·q̇ too (servo damping lag)
   /// solver: seiko (ik.seiko in YAML): the QP's weights and limits, and when and how hard it
-  /// presses. dt_s is the haptic period, set by the runner.
+  /// presses. dt_s is not read: the runner sets it to the haptic period.
   SeikoParams seiko;
   SeikoContactSwitchParams seiko_contact;
 };

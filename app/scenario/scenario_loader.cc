@@ -289,9 +289,10 @@ void CheckScenario(const std::string& file, Scenario* s) {
   Check(file, "master.operator", s->master.operator_hand.Validate());
   Check(file, "master.udp", s->master.udp.Validate());
   Check(file, "command", s->command.profile.Validate());
-  s->ik.seiko.dt_s = 1.0 / r.haptic_hz;
   if (s->ik.solver == "seiko") {
-    Check(file, "ik.seiko", s->ik.seiko.Validate());
+    SeikoParams seiko = s->ik.seiko;  // the runner gives SEIKO the haptic period
+    seiko.dt_s = 1.0 / r.haptic_hz;
+    Check(file, "ik.seiko", seiko.Validate());
     Check(file, "ik.seiko", s->ik.seiko_contact.Validate());
   }
   // the coupling renders through the mapping's rotation and force scale

@@ -5,6 +5,7 @@
 
 #include <fstream>
 
+#include "app/run/scenario_runner.h"
 #include "tests/support/temp_file.h"
 
 namespace teleop::app {
@@ -97,7 +98,9 @@ TEST(ScenarioLoaderTest, SeikoIsASolverWithItsOwnSection) {
   EXPECT_EQ(s.ik.seiko_contact.max_target_force_n, 4.0);
   EXPECT_EQ(s.ik.seiko.force_rate_n_per_s, 15.0);
   EXPECT_EQ(s.ik.seiko.posture_rad[4], 1.5);
-  EXPECT_EQ(s.ik.seiko.dt_s, 1.0 / 500.0);  // the haptic period
+  // SEIKO steps at the haptic period
+  EXPECT_EQ(MakePipelineConfig(s, JointVector::Constant(50), JointVector::Zero()).seiko.dt_s,
+            1.0 / 500.0);
   EXPECT_EQ(ErrorOf("ik: {solver: seiko, seiko: {push_deadband_m: -1}}\n"),
             "bad.yaml:1:46: ik.seiko.push_deadband_m: expected a number in [0, 0.1], got -1");
   EXPECT_EQ(ErrorOf("ik: {solver: qp}\n"),
