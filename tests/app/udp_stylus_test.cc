@@ -34,6 +34,7 @@
 #include "tests/support/allocation_counter.h"
 #include "tests/support/run_cli.h"
 #include "tests/support/temp_file.h"
+#include "tests/support/udp_receiver.h"
 
 namespace teleop::app {
 namespace {
@@ -342,66 +343,33 @@ TEST(UdpStylusDatagramTest, TheFuzzSeedCorpusHoldsValidDatagrams) {
 
 // ---- UdpStylus on the loopback interface ----
 
-// a plain UDP peer on 127.0.0.1 at a port the OS picks; receives wait at most 2 s
+// a plain UDP peer on 127.0.0.1 at a port the OS picks, speaking the datagram format; receives
+// wait at most 2 s
 class Peer {
  public:
-  Peer() {
-    fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    if (fd_ < 0) throw std::system_error(errno, std::generic_category(), "peer socket");
-    sockaddr_in address = Loopback(0);
-    socklen_t length = sizeof(address);
-    timeval timeout{2, 0};
-    if (::bind(fd_, reinterpret_cast<sockaddr*>(&address), sizeof(address)) != 0 ||
-        ::getsockname(fd_, reinterpret_cast<sockaddr*>(&address), &length) != 0 ||
-        ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof(timeout)) != 0) {
-      const int error = errno;
-      ::close(fd_);
-      throw std::system_error(error, std::generic_category(), "peer bind");
-    }
-    port_ = ntohs(address.sin_port);
-  }
-  ~Peer() { ::close(fd_); }
-  Peer(const Peer&) = delete;
-  Peer& operator=(const Peer&) = delete;
-
-  int port() const { return port_; }
-  void SetReceiveTimeout(long microseconds) const {
-    const timeval timeout{0, microseconds};
-    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof(timeout));
-  }
+  int port() const { return socket_.port(); }
+  void SetReceiveTimeout(long microseconds) const { socket_.SetReceiveTimeout(microseconds); }
 
   void Send(int port, const Bytes& bytes) const {
-    const sockaddr_in to = Loopback(port);
-    ASSERT_EQ(::sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&to),
-                       sizeof(to)),
-              static_cast<ssize_t>(bytes.size()));
+    ASSERT_TRUE(socket_.SendTo(port, bytes.data(), bytes.size()));
   }
   void Send(int port, const StylusDatagram& d) const { Send(port, Encode(d)); }
 
   /// The next force datagram; false after the timeout or if it does not decode.
   bool Receive(ForceDatagram* out, int flags = 0) const {
     std::uint8_t buffer[256];
-    const ssize_t n = ::recv(fd_, buffer, sizeof(buffer), flags);
+    const long n = socket_.ReceiveBytes(buffer, sizeof(buffer), flags);
     return n > 0 &&
            DecodeForceDatagram(buffer, static_cast<std::size_t>(n), out) == DatagramError::kOk;
   }
   /// True if nothing is waiting.
   bool NothingPending() const {
     std::uint8_t buffer[256];
-    return ::recv(fd_, buffer, sizeof(buffer), MSG_DONTWAIT) < 0;
-  }
-
-  static sockaddr_in Loopback(int port) {
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    address.sin_port = htons(static_cast<std::uint16_t>(port));
-    return address;
+    return socket_.ReceiveBytes(buffer, sizeof(buffer), MSG_DONTWAIT) < 0;
   }
 
  private:
-  int fd_{-1};
-  int port_{0};
+  testing::Receiver socket_;
 };
 
 UdpStylusConfig AnyPort() {
