@@ -70,7 +70,7 @@ void PaceOnWallClock(RunRig* rig) {
 void AddSimulatedStylus(const MasterConfig& master, RunRig* rig) {
   std::unique_ptr<SyntheticTrace> trace;
   std::unique_ptr<StylusSource> recording;
-  if (master.source == "synthetic") {
+  if (master.source == MasterSource::kSynthetic) {
     trace = std::make_unique<SyntheticTrace>(master.synthetic);
     // the filter figures compare with the intention; the operator hand's own motion is not noise
     if (!master.operator_enabled) {
@@ -125,7 +125,7 @@ RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
   RunRig rig;
 
   // the arm
-  if (scenario.robot.backend == "hardware") {
+  if (scenario.robot.backend == RobotBackendKind::kHardware) {
     MakeHardwareArm(scenario, chain, &rig);
   } else {
     rig.world = std::make_unique<MujocoWorld>(scenario.robot.model);
@@ -144,9 +144,9 @@ RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
 
   // the stylus: a live peer, or an intention optionally moved by the operator hand
   const MasterConfig& master = scenario.master;
-  if (master.source == "touch") {
+  if (master.source == MasterSource::kTouch) {
     AttachTouchDevice(master.touch, &rig);
-  } else if (master.source == "udp") {
+  } else if (master.source == MasterSource::kUdp) {
     AddUdpStylus(master.udp, &rig);
   } else {
     AddSimulatedStylus(master, &rig);

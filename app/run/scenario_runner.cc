@@ -42,14 +42,14 @@ Figures Simulate(const Scenario& scenario, const SerialChain& chain, CsvLogWrite
   TeleopPipeline pipeline(MakePipelineConfig(scenario, rig.servo_stiffness_n_m_per_rad,
                                              rig.servo_damping_n_m_s_per_rad),
                           chain);
-  const TickLog tick_log(chain, scenario.ik.solver == "seiko");
+  const TickLog tick_log(chain, scenario.ik.solver == IkSolverKind::kSeiko);
   std::vector<double> row(tick_log.columns().size());
 
   const double dt = 1.0 / scenario.rates.haptic_hz;
   const long ticks = std::lround(scenario.duration_s * scenario.rates.haptic_hz);
   RunMetrics metrics(static_cast<std::size_t>(ticks));
   std::unique_ptr<SeikoMetrics> seiko_metrics;
-  if (scenario.ik.solver == "seiko") {
+  if (scenario.ik.solver == IkSolverKind::kSeiko) {
     seiko_metrics = std::make_unique<SeikoMetrics>(chain, scenario.ik.seiko.torque_limit_fraction,
                                                    scenario.rates.haptic_hz);
   }
@@ -224,11 +224,11 @@ PipelineConfig MakePipelineConfig(const Scenario& s, const JointVector& servo_st
   c.ik.sigma_threshold = s.ik.sigma_threshold;
   c.ik.max_linear_m_per_s = s.ik.max_linear_m_per_s;
   c.ik.max_angular_rad_per_s = s.ik.max_angular_rad_per_s;
-  c.ik_solver = s.ik.solver == "seiko" ? IkSolverKind::kSeiko : IkSolverKind::kResolvedRate;
+  c.ik_solver = s.ik.solver;
   c.seiko = s.ik.seiko;
   c.seiko.dt_s = 1.0 / s.rates.haptic_hz;
   c.seiko_contact = s.ik.seiko_contact;
-  c.ik_feedback = s.ik.feedback == "measured" ? IkFeedback::kMeasured : IkFeedback::kModel;
+  c.ik_feedback = s.ik.feedback;
   c.position_only = s.ik.position_only;
   c.gravity_compensation = s.ik.gravity_compensation;
   c.velocity_compensation = s.ik.velocity_compensation;
@@ -236,22 +236,22 @@ PipelineConfig MakePipelineConfig(const Scenario& s, const JointVector& servo_st
   c.command.profile = s.command.profile;
   c.command.stale_after_s = s.command.stale_after_s;
   c.coupling = s.haptics.coupling;
-  c.reference =
-      s.haptics.reference == "raw" ? CouplingReference::kRaw : CouplingReference::kExpected;
+  c.reference = s.haptics.reference;
   c.passivity_enabled = s.haptics.passivity_enabled;
   c.passivity = s.haptics.passivity;
   c.servo_stiffness_n_m_per_rad = servo_stiffness;
   c.servo_damping_n_m_s_per_rad = servo_damping;
+  c.stale_after_s = s.master.stale_after_s;
   return c;
 }
 
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   RunResult result;
-  if (options.render && scenario.robot.backend == "hardware") {
+  if (options.render && scenario.robot.backend == RobotBackendKind::kHardware) {
     throw ScenarioError("--render: rendering needs the simulation, and robot.backend is hardware");
   }
   const SerialChain chain = LoadUrdfChain(scenario.robot.urdf);
-  const std::vector<std::string> columns = TickLog(chain, scenario.ik.solver == "seiko").columns();
+  const std::vector<std::string> columns = TickLog(chain, scenario.ik.solver == IkSolverKind::kSeiko).columns();
   result.out_dir =
       options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + scenario.name : options.out_dir;
   // live telemetry: checked before anything is written

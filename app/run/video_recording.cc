@@ -21,7 +21,7 @@ struct VideoRecording::Impl {
     RecorderSpec spec;
     spec.width = config.width;
     spec.height = config.height;
-    if (config.camera != "free") spec.camera.name = config.camera;
+    if (config.camera_mode == CameraMode::kNamed) spec.camera.name = config.camera_name;
     spec.camera.azimuth_deg = config.azimuth_deg;
     spec.camera.elevation_deg = config.elevation_deg;
     spec.camera.distance_m = config.distance_m;

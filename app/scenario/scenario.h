@@ -17,9 +17,23 @@
 #include "core/input/operator_hand.h"
 #include "core/input/synthetic_trace.h"
 #include "core/mapping/frame_mapping.h"
+#include "core/pipeline.h"
 #include "core/types.h"
 
 namespace teleop::app {
+
+// Every enumerated key of a scenario is one of these (or a core enum: IkSolverKind, IkFeedback,
+// CouplingReference, OneEuroVectorMode, TraceKind). The loader alone turns their YAML names into
+// values (scenario_loader.cc); no other code compares a choice as a string.
+
+/// robot.backend: the simulated arm in MuJoCo, or the real one on a Dynamixel bus.
+enum class RobotBackendKind { kSim, kHardware };
+/// master.source: where the stylus samples come from.
+enum class MasterSource { kSynthetic, kRecorded, kTouch, kUdp };
+/// mapping.rotation: a named device-to-robot rotation, or mapping.matrix.
+enum class MappingRotation { kTouchToRobot, kIdentity, kMatrix };
+/// render.camera: a named camera of the scene, or the free camera of render.azimuth_deg etc.
+enum class CameraMode { kNamed, kFree };
 
 struct RatesConfig {
   double haptic_hz{1000.0};    ///< pipeline ticks per second
@@ -29,7 +43,7 @@ struct RatesConfig {
 };
 
 struct RobotConfig {
-  std::string backend{"sim"};  ///< sim | hardware
+  RobotBackendKind backend{RobotBackendKind::kSim};
   std::string model;           ///< MJCF scene (default: models/scene_box.xml of the source tree)
   std::string urdf;            ///< URDF of the arm (default: models/vx300s/vx300s.urdf)
   std::string port{"/dev/ttyDXL"};  ///< serial port of the Dynamixel bus (hardware)
@@ -46,7 +60,10 @@ struct RobotConfig {
 };
 
 struct MasterConfig {
-  std::string source{"synthetic"};  ///< synthetic | recorded | touch | udp
+  MasterSource source{MasterSource::kSynthetic};
+  /// A stylus sample older than this when the pipeline reads it is stale: the arm holds and the
+  /// force goes to zero [s]. Raise it with faults.latency_s above it.
+  double stale_after_s{0.05};
   SyntheticTraceParams synthetic;
   std::string recorded_file;     ///< CSV for source: recorded
   bool operator_enabled{false};  ///< hand model: the feedback force moves the stylus
@@ -61,7 +78,7 @@ struct MasterConfig {
 
 struct MappingConfig {
   FrameMappingParams params;
-  std::string rotation{"touch_to_robot"};  ///< a preset name, or "matrix" (then params.R_BD)
+  MappingRotation rotation{MappingRotation::kTouchToRobot};  ///< kMatrix: params.R_BD as read
   /// Re-anchor at start so the stylus's first sample maps onto the arm's present end effector
   /// (otherwise the absolute mapping with offset_m applies from the first tick).
   bool anchor_at_start{true};
@@ -73,8 +90,8 @@ struct FilterConfig {
 };
 
 struct IkConfig {
-  std::string solver{"rrmc"};     ///< rrmc | seiko
-  std::string feedback{"model"};  ///< model | measured (close the loop on the measured EE)
+  IkSolverKind solver{IkSolverKind::kResolvedRate};  ///< rrmc | seiko
+  IkFeedback feedback{IkFeedback::kModel};  ///< model | measured (close the loop on the measured EE)
   bool position_only{false};
   double k_t_per_s{4.0};
   double k_r_per_s{4.0};
@@ -97,7 +114,7 @@ struct CommandConfig {
 
 struct HapticsConfig {
   VirtualCouplingParams coupling;     ///< R_BD and force_scale are taken from the mapping
-  std::string reference{"expected"};  ///< raw | expected
+  CouplingReference reference{CouplingReference::kExpected};  ///< raw | expected
   bool passivity_enabled{false};
   PassivityObserverParams passivity;
 };
@@ -114,7 +131,8 @@ struct RenderConfig {
   double fps{30.0};             ///< frames per second of simulated time
   int width{640};               ///< even, at most the model's offwidth
   int height{480};              ///< even, at most the model's offheight
-  std::string camera{"front"};  ///< a named camera of the scene, or "free" (the values below)
+  CameraMode camera_mode{CameraMode::kNamed};  ///< YAML camera: free, or a camera's name
+  std::string camera_name{"front"};            ///< with kNamed: a camera of the scene
   double azimuth_deg{140.0};
   double elevation_deg{-20.0};
   double distance_m{1.3};

@@ -12,6 +12,30 @@
 namespace teleop::app {
 namespace {
 
+// ---- the YAML names of every enumerated key ----
+
+const EnumNames<RobotBackendKind> kBackendNames = {{RobotBackendKind::kSim, "sim"},
+                                                   {RobotBackendKind::kHardware, "hardware"}};
+const EnumNames<MasterSource> kSourceNames = {{MasterSource::kSynthetic, "synthetic"},
+                                              {MasterSource::kRecorded, "recorded"},
+                                              {MasterSource::kTouch, "touch"},
+                                              {MasterSource::kUdp, "udp"}};
+const EnumNames<MappingRotation> kRotationNames = {{MappingRotation::kTouchToRobot, "touch_to_robot"},
+                                                   {MappingRotation::kIdentity, "identity"},
+                                                   {MappingRotation::kMatrix, "matrix"}};
+const EnumNames<IkSolverKind> kSolverNames = {{IkSolverKind::kResolvedRate, "rrmc"},
+                                              {IkSolverKind::kSeiko, "seiko"}};
+const EnumNames<IkFeedback> kFeedbackNames = {{IkFeedback::kModel, "model"},
+                                              {IkFeedback::kMeasured, "measured"}};
+const EnumNames<CouplingReference> kReferenceNames = {{CouplingReference::kRaw, "raw"},
+                                                      {CouplingReference::kExpected, "expected"}};
+const EnumNames<OneEuroVectorMode> kFilterModeNames = {
+    {OneEuroVectorMode::kPerAxis, "per_axis"}, {OneEuroVectorMode::kSharedCutoff, "shared_cutoff"}};
+const EnumNames<TraceKind> kTraceKindNames = {{TraceKind::kHold, "hold"},
+                                              {TraceKind::kLine, "line"},
+                                              {TraceKind::kCircle, "circle"},
+                                              {TraceKind::kApproachAndPress, "approach_and_press"}};
+
 // ---- the fields of every section, listed once for reading and writing ----
 
 template <class V>
@@ -25,10 +49,7 @@ template <class V>
 void VisitFields(V& v, FilterConfig* p) {
   v.Bool("enabled", &p->enabled);
   VisitFields(v, &p->params.axis);
-  std::string mode = p->params.mode == OneEuroVectorMode::kPerAxis ? "per_axis" : "shared_cutoff";
-  v.Choice("mode", &mode, {"per_axis", "shared_cutoff"});
-  p->params.mode =
-      mode == "per_axis" ? OneEuroVectorMode::kPerAxis : OneEuroVectorMode::kSharedCutoff;
+  v.Enum("mode", &p->params.mode, kFilterModeNames);
 }
 
 template <class V>
@@ -41,7 +62,7 @@ void VisitFields(V& v, RatesConfig* p) {
 
 template <class V>
 void VisitFields(V& v, RobotConfig* p) {
-  v.Choice("backend", &p->backend, {"sim", "hardware"});
+  v.Enum("backend", &p->backend, kBackendNames);
   v.File("model", &p->model);
   v.File("urdf", &p->urdf);
   v.String("port", &p->port);
@@ -65,9 +86,7 @@ void VisitFields(V& v, TremorParams* p) {
 
 template <class V>
 void VisitFields(V& v, SyntheticTraceParams* p) {
-  std::string kind = ToString(p->kind);
-  v.Choice("kind", &kind, {"hold", "line", "circle", "approach_and_press"});
-  ParseTraceKind(kind, &p->kind);
+  v.Enum("kind", &p->kind, kTraceKindNames);
   const Range position = Range::Closed(-0.5, 0.5);
   v.Vector3("start_m", &p->start_m, position);
   v.Vector3("end_m", &p->end_m, position);
@@ -95,7 +114,8 @@ void VisitFields(V& v, OperatorHandParams* p) {
 
 template <class V>
 void VisitFields(V& v, MasterConfig* p) {
-  v.Choice("source", &p->source, {"synthetic", "recorded", "touch", "udp"});
+  v.Enum("source", &p->source, kSourceNames);
+  v.Number("stale_after_s", &p->stale_after_s, {0, 10, true, false});
   v.Section("synthetic", [&](V& s) {
     VisitFields(s, &p->synthetic);
     s.Unsigned("seed", &p->synthetic.seed);
@@ -120,8 +140,8 @@ void VisitFields(V& v, MasterConfig* p) {
 template <class V>
 void VisitFields(V& v, MappingConfig* p) {
   v.Number("scale", &p->params.scale, Range::Positive());
-  v.Choice("rotation", &p->rotation, {"touch_to_robot", "identity", "matrix"});
-  if (p->rotation == "matrix") v.Matrix3("matrix", &p->params.R_BD);  // rows of R_BD
+  v.Enum("rotation", &p->rotation, kRotationNames);
+  if (p->rotation == MappingRotation::kMatrix) v.Matrix3("matrix", &p->params.R_BD);  // rows
   v.Vector3("offset_m", &p->params.p_BD_m, Range::Closed(-2, 2));
   v.Number("force_scale", &p->params.force_scale, Range::Positive());
   v.Bool("map_orientation", &p->params.map_orientation);
@@ -132,8 +152,8 @@ void VisitFields(V& v, MappingConfig* p) {
 
 template <class V>
 void VisitFields(V& v, IkConfig* p) {
-  v.Choice("solver", &p->solver, {"rrmc", "seiko"});
-  v.Choice("feedback", &p->feedback, {"model", "measured"});
+  v.Enum("solver", &p->solver, kSolverNames);
+  v.Enum("feedback", &p->feedback, kFeedbackNames);
   v.Bool("position_only", &p->position_only);
   v.Number("k_t_per_s", &p->k_t_per_s, Range::Closed(0, 1000));
   v.Number("k_r_per_s", &p->k_r_per_s, Range::Closed(0, 1000));
@@ -186,7 +206,7 @@ void VisitFields(V& v, HapticsConfig* p) {
   v.Number("damping_ns_per_m", &c.damping_ns_per_m, Range::Closed(0, 100));
   v.Number("max_force_n", &c.max_force_n, {0, 100, true, false});
   v.Number("ramp_time_s", &c.ramp_time_s, Range::Closed(0, 60));
-  v.Choice("reference", &p->reference, {"raw", "expected"});
+  v.Enum("reference", &p->reference, kReferenceNames);
   v.Section("passivity", [&](V& s) {
     s.Bool("enabled", &p->passivity_enabled);
     s.Number("alpha_max_ns_per_m", &p->passivity.alpha_max_ns_per_m, {0, 1e4, true, false});
@@ -208,7 +228,15 @@ void VisitFields(V& v, RenderConfig* p) {
   v.Number("fps", &p->fps, {0, 240, true, false});
   v.Integer("width", &p->width, 16, 4096);
   v.Integer("height", &p->height, 16, 4096);
-  v.String("camera", &p->camera);
+  // a camera's name, or "free": the one string choice whose values the scene defines
+  std::string camera = p->camera_mode == CameraMode::kFree ? "free" : p->camera_name;
+  v.String("camera", &camera);
+  if (camera == "free") {
+    p->camera_mode = CameraMode::kFree;
+  } else {
+    p->camera_mode = CameraMode::kNamed;
+    p->camera_name = camera;
+  }
   v.Number("azimuth_deg", &p->azimuth_deg, Range::Closed(-360, 360));
   v.Number("elevation_deg", &p->elevation_deg, Range::Closed(-90, 90));
   v.Number("distance_m", &p->distance_m, {0, 100, true, false});
@@ -262,10 +290,10 @@ void CheckScenario(const std::string& file, Scenario* s) {
   // files: defaults from the source tree, the rest relative to the scenario
   if (s->robot.model.empty()) s->robot.model = DefaultSceneModelPath();
   if (s->robot.urdf.empty()) s->robot.urdf = DefaultUrdfPath();
-  if (s->robot.backend == "hardware" && s->robot.port.empty()) {
+  if (s->robot.backend == RobotBackendKind::kHardware && s->robot.port.empty()) {
     throw ScenarioError(file + ": robot.port: expected the serial device of the Dynamixel bus");
   }
-  if (s->robot.backend == "hardware" && s->render.enabled) {
+  if (s->robot.backend == RobotBackendKind::kHardware && s->render.enabled) {
     throw ScenarioError(file +
                         ": render.enabled: rendering needs the simulation, and robot.backend is "
                         "hardware");
@@ -274,22 +302,23 @@ void CheckScenario(const std::string& file, Scenario* s) {
     throw ScenarioError(file + ": robot.baud: expected one of " + SerialPort::SupportedBauds() +
                         ", got " + std::to_string(s->robot.baud));
   }
-  if (s->master.source == "recorded") {
+  if (s->master.source == MasterSource::kRecorded) {
     if (s->master.recorded_file.empty()) {
       throw ScenarioError(file +
                           ": master.recorded.file: expected the trace file for source: "
                           "recorded");
     }
   }
-  if (s->mapping.rotation != "matrix")
-    s->mapping.params.R_BD = *RotationPreset(s->mapping.rotation);
+  if (s->mapping.rotation != MappingRotation::kMatrix) {
+    s->mapping.params.R_BD = *RotationPreset(EnumName(s->mapping.rotation, kRotationNames));
+  }
   Check(file, "mapping", s->mapping.params.Validate());
   Check(file, "filter", s->filter.params.Validate());
   Check(file, "master.synthetic", s->master.synthetic.Validate());
   Check(file, "master.operator", s->master.operator_hand.Validate());
   Check(file, "master.udp", s->master.udp.Validate());
   Check(file, "command", s->command.profile.Validate());
-  if (s->ik.solver == "seiko") {
+  if (s->ik.solver == IkSolverKind::kSeiko) {
     SeikoParams seiko = s->ik.seiko;  // the runner gives SEIKO the haptic period
     seiko.dt_s = 1.0 / r.haptic_hz;
     Check(file, "ik.seiko", seiko.Validate());

@@ -20,9 +20,24 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace teleop::app {
+
+/// The YAML names of an enum's values (a choice key such as ik.solver): each value once, in the
+/// order messages list them.
+template <class E>
+using EnumNames = std::vector<std::pair<E, const char*>>;
+
+/// The YAML name of `value` in `names` ("" if it has none).
+template <class E>
+const char* EnumName(E value, const EnumNames<E>& names) {
+  for (const auto& [e, name] : names) {
+    if (e == value) return name;
+  }
+  return "";
+}
 
 /// Bad scenario input. what() is the complete message ("file:line:col: key: expected ...").
 class ScenarioError : public std::runtime_error {
@@ -62,6 +77,17 @@ class YamlReader {
   void File(const char* key, std::string* value);
   /// A string that must be one of `choices`.
   void Choice(const char* key, std::string* value, const std::vector<std::string>& choices);
+  /// One of an enum's YAML names, parsed into the enum (the only place a choice is a string).
+  template <class E>
+  void Enum(const char* key, E* value, const EnumNames<E>& names) {
+    std::string name = EnumName(*value, names);
+    std::vector<std::string> choices;
+    for (const auto& entry : names) choices.emplace_back(entry.second);
+    Choice(key, &name, choices);
+    for (const auto& [e, n] : names) {
+      if (name == n) *value = e;
+    }
+  }
   void Vector3(const char* key, Eigen::Vector3d* value, Range range = Range::Any());
   void Vector6(const char* key, Eigen::Matrix<double, 6, 1>* value, Range range = Range::Any());
   /// A 3×3 matrix as three rows of three numbers.
@@ -104,6 +130,11 @@ class YamlWriter {
   void String(const char* key, std::string* value);
   void File(const char* key, std::string* value) { String(key, value); }
   void Choice(const char* key, std::string* value, const std::vector<std::string>&);
+  template <class E>
+  void Enum(const char* key, E* value, const EnumNames<E>& names) {
+    std::string name = EnumName(*value, names);
+    Choice(key, &name, {});
+  }
   void Vector3(const char* key, Eigen::Vector3d* value, Range = Range::Any());
   void Vector6(const char* key, Eigen::Matrix<double, 6, 1>* value, Range = Range::Any());
   void Matrix3(const char* key, Eigen::Matrix3d* value);

@@ -3,7 +3,10 @@
 namespace teleop::app {
 
 MujocoWorld::MujocoWorld(const std::string& mjcf_path)
-    : model_(LoadMjcf(mjcf_path)), data_(MakeData(*model_)) {
+    : MujocoWorld(std::shared_ptr<const mjModel>(LoadMjcf(mjcf_path))) {}
+
+MujocoWorld::MujocoWorld(std::shared_ptr<const mjModel> model)
+    : model_(std::move(model)), data_(MakeData(*model_)) {
   mj_forward(model_.get(), data_.get());
 }
 

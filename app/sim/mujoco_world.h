@@ -1,8 +1,10 @@
 #pragma once
-/// MujocoWorld: a loaded MJCF with its simulation state (const model, mutable data, as MuJoCo
-/// separates them), stepping, and the contact queries the testbed needs.
+/// MujocoWorld: a compiled MJCF with its simulation state (const model, mutable data, as MuJoCo
+/// separates them), stepping, and the contact queries the testbed needs. The model may be shared:
+/// many worlds (one per run) can simulate one const mjModel, each with its own mjData.
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 
 #include "app/sim/mujoco_handles.h"
@@ -14,8 +16,11 @@ class MujocoWorld {
   /// Loads and compiles `mjcf_path`, then runs mj_forward once so every derived quantity exists.
   /// Throws MujocoLoadError.
   explicit MujocoWorld(const std::string& mjcf_path);
+  /// A world of its own mjData over `model`, which it keeps alive and never changes.
+  explicit MujocoWorld(std::shared_ptr<const mjModel> model);
 
   const mjModel& model() const { return *model_; }
+  const std::shared_ptr<const mjModel>& shared_model() const { return model_; }
   mjData& data() { return *data_; }
   const mjData& data() const { return *data_; }
 
@@ -32,7 +37,7 @@ class MujocoWorld {
   Eigen::Vector3d ContactForceOnTree(int root_body, int other_body, int* contacts = nullptr) const;
 
  private:
-  MjModelPtr model_;
+  std::shared_ptr<const mjModel> model_;
   MjDataPtr data_;
 };
 

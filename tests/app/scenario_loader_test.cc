@@ -52,7 +52,7 @@ expect:
   EXPECT_TRUE(s.master.operator_enabled);
   EXPECT_EQ(s.master.operator_hand.stiffness_n_per_m, 250.0);
   EXPECT_EQ(s.mapping.params.scale, 1.5);
-  EXPECT_EQ(s.haptics.reference, "raw");
+  EXPECT_EQ(s.haptics.reference, CouplingReference::kRaw);
   EXPECT_TRUE(s.haptics.passivity_enabled);
   ASSERT_EQ(s.expect.size(), 1u);
   EXPECT_EQ(s.expect[0].metric, "feedback.max_force_n");
@@ -93,7 +93,7 @@ TEST(ScenarioLoaderTest, SeikoIsASolverWithItsOwnSection) {
       "rates: {haptic_hz: 500}\n"
       "ik: {solver: seiko, seiko: {push_stiffness_n_per_m: 250, max_target_force_n: 4,\n"
       "     posture_rad: [0, 0.1, -0.1, 0, 1.5, 0], force_rate_n_per_s: 15}}\n"));
-  EXPECT_EQ(s.ik.solver, "seiko");
+  EXPECT_EQ(s.ik.solver, IkSolverKind::kSeiko);
   EXPECT_EQ(s.ik.seiko_contact.push_stiffness_n_per_m, 250.0);
   EXPECT_EQ(s.ik.seiko_contact.max_target_force_n, 4.0);
   EXPECT_EQ(s.ik.seiko.force_rate_n_per_s, 15.0);

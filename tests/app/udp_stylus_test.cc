@@ -674,7 +674,7 @@ TEST(UdpStylusRunTest, TheScenarioReadsAndChecksMasterUdp) {
   const Scenario s = LoadScenario(testing::WriteTempFile(
       "udp_set.yaml",
       "master:\n  source: udp\n  udp: {address: 0.0.0.0, port: 9900, stale_after_s: 0.02}\n"));
-  EXPECT_EQ(s.master.source, "udp");
+  EXPECT_EQ(s.master.source, MasterSource::kUdp);
   EXPECT_EQ(s.master.udp.address, "0.0.0.0");
   EXPECT_EQ(s.master.udp.port, 9900);
   EXPECT_EQ(s.master.udp.stale_after_s, 0.02);

@@ -202,7 +202,7 @@ TEST(ScenarioRegressionTest, AFailedRunLeavesNothingThatLooksComplete) {
   const std::string dir = OutDir("failing");
   ASSERT_TRUE(std::filesystem::exists(dir + "/summary.json"));
   Scenario scenario = LoadScenario(ScenarioPath("free_motion"));
-  scenario.robot.backend = "hardware";  // no arm attached here: fails after the directory is set up
+  scenario.robot.backend = RobotBackendKind::kHardware;  // no arm attached here: fails after the directory is set up
   RunOptions options;
   options.out_dir = dir;
   options.plots = false;
