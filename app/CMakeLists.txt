@@ -38,6 +38,7 @@ add_library(teleop_app STATIC
   sim/mujoco_log.cc
   sim/mujoco_robot.cc
   sim/mujoco_world.cc
+  sim/scene_model.cc
 )
 target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

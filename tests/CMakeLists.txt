@@ -73,7 +73,9 @@ add_executable(app_tests
   app/report_test.cc
   app/scenario_loader_test.cc
   app/resolved_rate_ik_kdl_test.cc
+  app/scene_model_test.cc
   app/scene_test.cc
+  app/world_config_test.cc
   app/seiko_ik_test.cc
   app/stylus_sources_test.cc
   app/udp_stylus_test.cc

@@ -4,6 +4,7 @@
 #include "app/hardware/udp_stylus.h"
 #include "app/run/wall_clock_pacer.h"
 #include "app/sim/mujoco_robot.h"
+#include "app/sim/scene_model.h"
 #ifdef TELEOP_HAVE_OPENHAPTICS
 #include "app/hardware/touch_device.h"
 #endif
@@ -128,7 +129,8 @@ RunRig MakeRunRig(const Scenario& scenario, const SerialChain& chain) {
   if (scenario.robot.backend == RobotBackendKind::kHardware) {
     MakeHardwareArm(scenario, chain, &rig);
   } else {
-    rig.world = std::make_unique<MujocoWorld>(scenario.robot.model);
+    rig.world = std::make_unique<MujocoWorld>(
+        std::shared_ptr<const mjModel>(LoadSceneModel(scenario.robot.model, scenario.world)));
     MujocoRobotConfig config;
     config.q_initial = scenario.robot.q_initial;
     config.settle_s = scenario.robot.settle_s;

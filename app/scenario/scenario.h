@@ -8,6 +8,7 @@
 
 #include "app/hardware/touch_device.h"
 #include "app/hardware/udp_stylus.h"
+#include "app/sim/world_config.h"
 #include "core/command/time_profile.h"
 #include "core/filter/one_euro_filter.h"
 #include "core/haptics/passivity_observer.h"
@@ -170,6 +171,7 @@ struct Scenario {
   HapticsConfig haptics;
   FaultsConfig faults;
   RenderConfig render;
+  WorldConfig world;  ///< the scene: the box's place, size and contact (app/sim/world_config.h)
   std::vector<Expectation> expect;
   std::vector<Variant> variants;
 };

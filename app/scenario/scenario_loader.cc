@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 
 #include "app/hardware/serial_port.h"
 #include "app/model/source_tree.h"
@@ -245,6 +246,38 @@ void VisitFields(V& v, RenderConfig* p) {
   v.Integer("multisamples", &p->multisamples, 0, 16);
 }
 
+// ---- world: the scene (app/sim/world_config.h, applied by app/sim/scene_model.h) ----
+
+const EnumNames<BoxContact> kBoxContactNames = {{BoxContact::kMjcf, "mjcf"},
+                                                {BoxContact::kSpring, "spring"}};
+
+template <class V>
+void VisitFields(V& v, BoxConfig* p) {
+  const Range length = Range::Closed(-2, 2);
+  v.Vector3("center_m", &p->center_m, length);
+  v.Vector3("size_m", &p->size_m, {0, 2, true, false});
+  // giving a stiffness or a damping asks for the spring; the MJCF's contact is written as such
+  constexpr bool kReading = std::is_same_v<V, YamlReader>;
+  if constexpr (kReading) {
+    if (v.Has("stiffness_n_per_m") || v.Has("damping_ns_per_m")) p->contact = BoxContact::kSpring;
+  }
+  v.Enum("contact", &p->contact, kBoxContactNames);
+  if (p->contact == BoxContact::kSpring) {
+    v.Number("stiffness_n_per_m", &p->stiffness_n_per_m, {0, 1e6, true, false});
+    v.Number("damping_ns_per_m", &p->damping_ns_per_m, Range::Closed(0, 1e4));
+  } else if constexpr (kReading) {
+    for (const char* key : {"stiffness_n_per_m", "damping_ns_per_m"}) {
+      if (v.Has(key)) v.Fail(key, "applies with contact: spring, and contact is mjcf");
+    }
+  }
+  v.Number("friction", &p->friction, Range::Closed(0, 10));
+}
+
+template <class V>
+void VisitFields(V& v, WorldConfig* p) {
+  v.Section("box", [&](V& s) { VisitFields(s, &p->box); });
+}
+
 template <class V>
 void VisitFields(V& v, Scenario* s) {
   v.String("name", &s->name);
@@ -260,6 +293,7 @@ void VisitFields(V& v, Scenario* s) {
   v.Section("haptics", [&](V& x) { VisitFields(x, &s->haptics); });
   v.Section("faults", [&](V& x) { VisitFields(x, &s->faults); });
   v.Section("render", [&](V& x) { VisitFields(x, &s->render); });
+  v.Section("world", [&](V& x) { VisitFields(x, &s->world); });
 }
 
 // ---- checks across fields, after reading ----
@@ -333,6 +367,7 @@ void CheckScenario(const std::string& file, Scenario* s) {
   if (s->render.width % 2 != 0 || s->render.height % 2 != 0) {
     throw ScenarioError(file + ": render: width and height must be even (the video is yuv420p)");
   }
+  Check(file, "world", s->world.Validate());
   if (s->duration_s * r.haptic_hz > 1e8) {
     throw ScenarioError(file + ": duration_s: too many ticks (duration_s × haptic_hz > 1e8)");
   }
