@@ -48,23 +48,50 @@ void MujocoRobot::Configure() {
   SetActuatorTargets(0.0);
   const int settle_steps = static_cast<int>(std::lround(config_.settle_s / m.opt.timestep));
   world_->Step(settle_steps);
+  // the invariant Advance keeps: mjData holds the full forward pass of its state and controls
   d.time = 0.0;
   mj_forward(&m, &d);
 }
 
-void MujocoRobot::SetActuatorTargets(double t_s) noexcept {
+bool MujocoRobot::SetActuatorTargets(double t_s) noexcept {
   profile_.Evaluate(t_s, &setpoint_, nullptr);
   mjData& d = world_->data();
-  for (int i = 0; i < kNumArmJoints; ++i) d.ctrl[actuator_[i]] = setpoint_[i];
+  bool changed = false;
+  for (int i = 0; i < kNumArmJoints; ++i) {
+    changed = changed || d.ctrl[actuator_[i]] != setpoint_[i];
+    d.ctrl[actuator_[i]] = setpoint_[i];
+  }
+  return changed;
 }
 
 void MujocoRobot::Advance(double t_s) noexcept {
   const mjModel& m = world_->model();
   mjData& d = world_->data();
+  // mj_step's own sequence (MuJoCo 2.2.2 mujoco.h: mj_checkPos, mj_checkVel, mj_forward,
+  // mj_checkAcc, then the integrator), turned around so that the forward pass of the state just
+  // reached is done at the end of a step instead of at the start of the next: it is the one the
+  // next step integrates, so a step still costs one forward pass. Only when the servo setpoint has
+  // moved since (a goal written in between) are actuation, acceleration and the constraint solve
+  // redone for the new controls (mj_forwardSkip past the position and velocity stages).
   // whole steps: stop when the next step would overshoot t_s by more than half a step
   while (d.time + 0.5 * m.opt.timestep < t_s) {
+    const bool moved = SetActuatorTargets(d.time);
+    if (m.opt.integrator == mjINT_IMPLICIT) {
+      mj_step(&m, &d);  // 2.2 has no public implicit integrator: mj_step redoes the forward pass
+    } else {
+      if (moved) mj_forwardSkip(&m, &d, mjSTAGE_VEL, 0);
+      mj_checkAcc(&m, &d);
+      if (m.opt.enableflags & mjENBL_FWDINV) mj_compareFwdInv(&m, &d);
+      if (m.opt.integrator == mjINT_RK4) {
+        mj_RungeKutta(&m, &d, 4);
+      } else {
+        mj_Euler(&m, &d);
+      }
+      mj_checkPos(&m, &d);
+      mj_checkVel(&m, &d);
+    }
     SetActuatorTargets(d.time);
-    mj_step(&m, &d);
+    mj_forward(&m, &d);
   }
 }
 

@@ -3,9 +3,20 @@
 ///
 /// Each physics step the six position actuators get the setpoint of a TimeProfile fed with the
 /// issued commands, so the simulated servos move like Dynamixels in time-based profile mode (a
-/// trapezoid re-planned on every goal, hardware.md §4.1) and then follow it with the servo's
-/// stiffness, damping and force limit from the MJCF. Read() reports q, q̇, the actuator torques,
-/// the end-effector site pose and the summed contact force on the robot from the box, in B.
+/// trapezoid re-planned on every goal, core/command/time_profile.h) and then follow it with the
+/// servo's stiffness, damping and force limit from the MJCF. Read() reports q, q̇, the actuator
+/// torques, the end-effector site pose and the summed contact force on the robot from the box, in
+/// B.
+///
+/// One instant: after Configure and after every Advance, mjData holds a complete forward pass
+/// (mj_forward) of its present qpos, qvel and controls — the controls being the servo setpoint at
+/// the present time, which the next physics step applies. So q, q̇, the actuator torques, the site
+/// pose and the contact force of one RobotState all belong to the same physics time. (A plain
+/// mj_step loop would leave q and q̇ one step ahead of the poses and contacts, which come from the
+/// forward pass at the start of that step.) This costs no extra forward pass per step: Advance
+/// runs mj_step's sequence with the forward pass moved to the end of each step (mujoco_robot.cc).
+/// The contact force is the constraint solution for the controls of the present setpoint; a goal
+/// written before the next Advance re-solves only if it moves the setpoint at that time.
 /// Read, Write and Advance are noexcept and allocation-free.
 
 #include <array>
@@ -43,7 +54,9 @@ class MujocoRobot final : public RobotBackend {
   Status Read(double t_s, RobotState* state) noexcept override;
   Status Write(double t_s, const JointCommand& command) noexcept override;
 
-  /// Steps the physics until its time reaches t_s (whole steps), the servos tracking the profile.
+  /// Steps the physics until its time reaches t_s (whole steps), the servos tracking the profile;
+  /// returns with the forward pass of the state reached (see above). MuJoCo's warnings behave as
+  /// under mj_step (mj_checkPos, mj_checkVel, mj_checkAcc reset a diverged state and count it).
   void Advance(double t_s) noexcept;
 
   /// The servo setpoint the actuators are given now [rad].
@@ -51,7 +64,8 @@ class MujocoRobot final : public RobotBackend {
   const MujocoWorld& world() const { return *world_; }
 
  private:
-  void SetActuatorTargets(double t_s) noexcept;
+  // the servo setpoint at t_s into the arm's controls; true if any control changed
+  bool SetActuatorTargets(double t_s) noexcept;
 
   MujocoWorld* world_;
   std::array<std::string, kNumArmJoints> joint_names_;
