@@ -4,6 +4,9 @@
   press, lights, named cameras and the off-screen framebuffer size used for video.
   Collision groups: robot geoms have contype 2 / conaffinity 1, environment geoms contype 1 /
   conaffinity 3, so the robot touches the environment but never itself.
+  A scenario's world.box (app/sim/world_config.h) moves, resizes and re-tunes the box in the
+  compiled model (app/sim/scene_model.h); its defaults are the box written here, and the body,
+  geom and site names box / box / box_top are what it looks for.
 -->
 <mujoco model="vx300s_box">
   <include file="vx300s/vx300s.xml"/>

@@ -6,6 +6,7 @@
 
 #include "app/model/source_tree.h"
 #include "app/sim/mujoco_handles.h"
+#include "app/sim/world_config.h"
 #include "tests/support/mujoco_warning_guard.h"
 
 namespace teleop::app {
@@ -74,6 +75,22 @@ TEST_F(SceneTest, BoxIsFixedWithinReachWithTopAtTenCentimetres) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(model_->geom_size[3 * geom + k], 0.05, 1e-12);
   const double dx = data_->site_xpos[3 * top], dz = data_->site_xpos[3 * top + 2] - 0.12705;
   EXPECT_LT(std::hypot(dx, dz), 0.6);  // shoulder axis to the top face, well inside 0.75 m reach
+}
+
+TEST_F(SceneTest, BoxIsWhatAScenarioWithoutWorldSays) {
+  // world.box's defaults (app/sim/world_config.h) describe this file's box, so that a scenario
+  // without world: simulates the file as written
+  const BoxConfig defaults;
+  const int body = RequireId(*model_, mjOBJ_BODY, "box", "body");
+  const int geom = RequireId(*model_, mjOBJ_GEOM, "box", "geom");
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(model_->body_pos[3 * body + k] + model_->geom_pos[3 * geom + k],
+                defaults.center_m[k], 1e-15);
+    EXPECT_NEAR(2.0 * model_->geom_size[3 * geom + k], defaults.size_m[k], 1e-15);
+  }
+  EXPECT_EQ(model_->geom_friction[3 * geom], defaults.friction);
+  EXPECT_EQ(defaults.contact, BoxContact::kMjcf);
+  EXPECT_TRUE(WorldConfig{}.Validate().empty());
 }
 
 TEST_F(SceneTest, ArmClearsBoxAndFloorAtNamedPoses) {
