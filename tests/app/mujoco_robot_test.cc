@@ -264,8 +264,7 @@ TEST_F(MujocoRobotTest, OneStateIsOneInstant) {
     X_BE.translation() = Eigen::Map<const Eigen::Vector3d>(f.site_xpos + 3 * site);
     ASSERT_LT((state.X_BE.matrix() - X_BE.matrix()).cwiseAbs().maxCoeff(), 1e-12) << t;
     // the URDF chain of the same q: as close as the two models agree (scene_test, 1e-9)
-    ASSERT_LT((state.X_BE.translation() - chain_.Forward(state.q).translation()).norm(), 1e-9)
-        << t;
+    ASSERT_LT((state.X_BE.translation() - chain_.Forward(state.q).translation()).norm(), 1e-9) << t;
     const Eigen::Vector3d f_fresh = fresh.ContactForceOnTree(fresh.RootBody(base), box);
     ASSERT_LT((state.f_contact_B - f_fresh).norm(), 1e-9 * (1.0 + f_fresh.norm())) << t;
     if (state.qdot.norm() > 0.5) ++checked_moving;

@@ -29,7 +29,8 @@ std::string WeightOnBox(const std::string& weight_geom) {
         </body>
         <body name="weight" pos="0.40 0 0.13">
           <freejoint/>
-          )" + weight_geom + R"(
+          )" +
+         weight_geom + R"(
         </body>
       </worldbody>
     </mujoco>)";

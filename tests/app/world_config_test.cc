@@ -60,19 +60,19 @@ world:
 }
 
 TEST(WorldConfigTest, EveryKeyCanBeSetFromTheCommandLine) {
-  const Scenario s = LoadScenario(testing::WriteTempFile("set.yaml", "name: s\n"),
-                                  {"world.box.stiffness_n_per_m=20000",
-                                   "world.box.damping_ns_per_m=30", "world.box.friction=0.7",
-                                   "world.box.center_m=[0.5, 0, 0.05]",
-                                   "world.box.size_m=[0.1, 0.1, 0.1]"});
+  const Scenario s =
+      LoadScenario(testing::WriteTempFile("set.yaml", "name: s\n"),
+                   {"world.box.stiffness_n_per_m=20000", "world.box.damping_ns_per_m=30",
+                    "world.box.friction=0.7", "world.box.center_m=[0.5, 0, 0.05]",
+                    "world.box.size_m=[0.1, 0.1, 0.1]"});
   EXPECT_EQ(s.world.box.contact, BoxContact::kSpring);
   EXPECT_EQ(s.world.box.stiffness_n_per_m, 20000.0);
   EXPECT_EQ(s.world.box.damping_ns_per_m, 30.0);
   EXPECT_EQ(s.world.box.friction, 0.7);
   EXPECT_EQ(s.world.box.center_m.x(), 0.5);
   // a choice key too
-  const Scenario m = LoadScenario(testing::WriteTempFile("mjcf.yaml", "name: m\n"),
-                                  {"world.box.contact=spring"});
+  const Scenario m =
+      LoadScenario(testing::WriteTempFile("mjcf.yaml", "name: m\n"), {"world.box.contact=spring"});
   EXPECT_EQ(m.world.box.contact, BoxContact::kSpring);
   EXPECT_EQ(m.world.box.stiffness_n_per_m, 5000.0);
 }
@@ -114,8 +114,8 @@ struct RunOutcome {
 
 RunOutcome RunBoxPress(const std::string& out_name, const std::vector<std::string>& sets) {
   const std::string out = ::testing::TempDir() + "/world_config_test/" + out_name;
-  std::vector<std::string> args = {"run", SourceTreeRoot() + "/scenarios/box_press.yaml",
-                                   "--out", out, "--quiet"};
+  std::vector<std::string> args = {"run", SourceTreeRoot() + "/scenarios/box_press.yaml", "--out",
+                                   out, "--quiet"};
   for (const std::string& s : sets) {
     args.push_back("--set");
     args.push_back(s);
@@ -153,16 +153,15 @@ TEST(WorldConfigTest, RunFindsTheBoxWhereTheScenarioPutsIt) {
   EXPECT_EQ(SummaryNumber(aside.summary, "contact", "ticks"), 0.0) << aside.summary;
   EXPECT_NE(aside.resolved.find("0.3"), std::string::npos);
   // a box 2 cm taller: met earlier on the way down; a stiff spring box: met, and in the YAML
-  const RunOutcome taller =
-      RunBoxPress("taller", {"world.box.center_m=[0.40, 0, 0.06]", "world.box.size_m=[0.1, 0.1, 0.12]"});
+  const RunOutcome taller = RunBoxPress(
+      "taller", {"world.box.center_m=[0.40, 0, 0.06]", "world.box.size_m=[0.1, 0.1, 0.12]"});
   const double first_taller = SummaryNumber(taller.summary, "contact", "first_contact_s");
   ASSERT_TRUE(std::isfinite(first_taller)) << taller.summary << taller.err;
   EXPECT_LT(first_taller, first_here - 0.02);
   const RunOutcome spring = RunBoxPress("spring", {"world.box.stiffness_n_per_m=20000"});
   EXPECT_TRUE(std::isfinite(SummaryNumber(spring.summary, "contact", "first_contact_s")))
       << spring.summary << spring.err;
-  EXPECT_NE(spring.resolved.find("stiffness_n_per_m: 20000"), std::string::npos)
-      << spring.resolved;
+  EXPECT_NE(spring.resolved.find("stiffness_n_per_m: 20000"), std::string::npos) << spring.resolved;
 }
 
 }  // namespace
