@@ -8,8 +8,8 @@
 namespace teleop {
 
 /// One servo command for the arm group: a Sync Write of the goal positions together with the
-/// time-based profile (Profile Velocity = moving_time, Profile Acceleration = accel_time,
-/// hardware.md §4.1).
+/// time-based profile (Profile Velocity = moving_time, Profile Acceleration = accel_time, in ms:
+/// core/command/time_profile.h).
 struct JointCommand {
   double t_s{0.0};                          ///< when the command was issued [s]
   JointVector q_goal{JointVector::Zero()};  ///< goal positions [rad], within the joint limits

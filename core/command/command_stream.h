@@ -3,7 +3,8 @@
 /// fixed command rate, the way the original Python system drove the ViperX: a Sync Write of the
 /// goal positions every 25 ms (40 Hz) with moving_time 0.15 s, so each goal is approached by the
 /// servos' time-based trapezoid and successive profiles overlap into one smooth motion
-/// (algorithms.md §5, hardware.md §4.1).
+/// (Interbotix interbotix_xs_modules arm.py, set_trajectory_time; ROBOTIS e-Manual, XM540-W270,
+/// Control Table: Profile Velocity (112)).
 ///
 /// Command ticks fall at t_reset + k/command_hz, k = 0, 1, 2, …; an Update at or after a tick
 /// issues one command, and ticks missed in between are skipped, never issued in a burst. On a
@@ -34,8 +35,9 @@ struct CommandStreamParams {
   double command_hz{40.0};
   /// The servos' time-based profile sent with every command (0.15 s / 0.075 s).
   TimeProfileParams profile{};
-  /// Joint limits [rad], lower ≤ upper. The default is the Dynamixel position-mode range ±π
-  /// (hardware.md §3.2); pass the URDF limits for the real arm.
+  /// Joint limits [rad], lower ≤ upper. The default is the Dynamixel position-mode range ±π, ticks
+  /// 0–4095 about 2048 (ROBOTIS e-Manual, XM540-W270, Control Table: Goal Position (116)); pass the
+  /// URDF limits for the real arm.
   JointVector lower_rad{JointVector::Constant(-3.14159265358979323846)};
   JointVector upper_rad{JointVector::Constant(3.14159265358979323846)};
   /// A goal older than this [s] is stale and the stream holds, in (0, 3600].

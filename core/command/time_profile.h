@@ -1,6 +1,7 @@
 #pragma once
 /// The motion a group of Dynamixel servos in time-based profile mode (Drive Mode bit 2) plans for
-/// every Goal Position write, for the six arm joints. hardware.md §4.1, §3.2; algorithms.md §5.
+/// every Goal Position write, for the six arm joints (ROBOTIS e-Manual, XM540-W270, Control Table:
+/// Drive Mode (10), Profile Acceleration (108), Profile Velocity (112)).
 ///
 /// Registers: Profile Velocity = t3 = moving_time (total move time), Profile Acceleration = t1 =
 /// accel_time (acceleration time), t1 clamped to ≤ t3/2. The whole group shares t1 and t3, so all
@@ -20,10 +21,11 @@
 ///   τ ≥ T            at rest at q_goal
 /// and the displacement fixes v_c = (D − v0·t1/2)/(T − t1) (for v0 = 0 the datasheet's peak
 /// Δθ/(t3 − t1)). The firmware's exact rule for a goal change mid-profile is not documented; this
-/// is the chosen model, the row "trapezoid, velocity kept continuous" of algorithms.md §5.3. With a
-/// large v0 towards a nearby goal v_c can have the opposite sign, so the setpoint may pass the goal
-/// and come back. The rectangular profile (t1 = 0) cannot keep velocity continuous; it restarts
-/// at speed D/T. Times are not quantized to the registers' 1 ms; the backend does that.
+/// is the chosen model, "trapezoid, velocity kept continuous" (tests/core/command_stream_test.cc
+/// measures the lag it gives a 40 Hz stream). With a large v0 towards a nearby goal v_c can have
+/// the opposite sign, so the setpoint may pass the goal and come back. The rectangular profile
+/// (t1 = 0) cannot keep velocity continuous; it restarts at speed D/T. Times are not quantized to
+/// the registers' 1 ms; the backend does that.
 ///
 /// Everything is a pure function of the time passed in: no clock, no allocation; the noexcept
 /// calls are RT-safe.
@@ -42,7 +44,8 @@ struct TimeProfileParams {
   /// Values above moving_time_s/2 are clamped to moving_time_s/2 (as the firmware does), not an
   /// error.
   double accel_time_s{0.075};
-  /// The registers' range, 0–32737 ms (hardware.md §4.1).
+  /// The registers' range, 0–32737 ms (ROBOTIS e-Manual, XM540-W270, Control Table: Profile
+  /// Velocity (112), time-based profile).
   static constexpr double kMaxTime_s = 32.737;
   /// Empty if valid, otherwise what is wrong.
   std::string Validate() const;

@@ -1,8 +1,8 @@
 #pragma once
 /// Static-equilibrium terms of a SerialChain and their derivatives in q, the linearisation SEIKO
-/// needs (algorithms.md §1.5, §1.6): the translational Jacobian J_p of a point P fixed in the tip
-/// body, the contact torques J_pᵀF, the gravity Jacobian G = ∂g/∂q and the contact stiffness
-/// K_F = ∂(J_pᵀF)/∂q.
+/// needs (Rouxel, Ivaldi & Mouret, IEEE RA-L 2024, eq. 2 and supplementary eqs. 19–21): the
+/// translational Jacobian J_p of a point P fixed in the tip body, the contact torques J_pᵀF, the
+/// gravity Jacobian G = ∂g/∂q and the contact stiffness K_F = ∂(J_pᵀF)/∂q.
 ///
 /// Conventions:
 ///   - Sign: M·q̈ + c + g(q) = τ + J_pᵀF, with F the world-fixed force applied ON the robot at P
@@ -13,7 +13,9 @@
 ///     ee_gripper site marks. F and all results are expressed in the base frame B.
 ///   - Rows and columns of G and K_F are joints, base to tip: G(j, k) = ∂g_j/∂q_k.
 ///
-/// Analytic formulas (§1.6), with z_k, o_k the axis and origin of joint k in B:
+/// Analytic formulas (the manipulator-Hessian identity H_v,jk = J_ω,a × J_v,b of Haviland &
+/// Corke, "Manipulator Differential Kinematics, Part II", IEEE RAM 2023, applied to F·p(q)), with
+/// z_k, o_k the axis and origin of joint k in B:
 ///   J_v,k(p)  = z_k × (p − o_k)
 ///   K_F(j, k) = F · (z_a × J_v,b(p)),  a = min(j, k), b = max(j, k)
 ///   G         = Σ_bodies K_{F_b}(c_b),  F_b = −m_b·g⃗ (the support force that cancels the weight)

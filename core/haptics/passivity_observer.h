@@ -1,7 +1,8 @@
 #pragma once
-/// PassivityObserver: the time-domain passivity approach of Hannaford & Ryu (IEEE T-RA 18(1), 2002;
-/// algorithms.md §4.4) on one port, the haptic device. It watches the energy the operator puts
-/// into the device and, while that energy is negative (the device has been generating energy),
+/// PassivityObserver: the time-domain passivity approach of Hannaford & Ryu ("Time-domain
+/// passivity control of haptic interfaces", IEEE T-RA 18(1):1–10, 2002: the passivity observer and
+/// the passivity controller) on one port, the haptic device. It watches the energy the operator
+/// puts into the device and, while that energy is negative (the device has been generating energy),
 /// adds just enough damping to dissipate the deficit.
 ///
 /// F is the force the device applies to the hand and v the stylus velocity, both in D; the power
@@ -26,15 +27,15 @@ namespace teleop {
 
 struct PassivityObserverParams {
   /// Upper bound on the controller's damping α [N·s/m], (0, 1e4]. Tuning value, not a fact: at
-  /// 1 kHz a 45 g stylus tip (hardware.md §5.1) tolerates far more; 10 N·s/m turns 0.1 m/s into 1
-  /// N.
+  /// 1 kHz a stylus tip of 45 g apparent mass (Touch data sheet) tolerates far more; 10 N·s/m
+  /// turns 0.1 m/s into 1 N.
   double alpha_max_ns_per_m{10.0};
   /// Below this stylus speed no damping is added (α would blow up) [m/s], [0, 1]. Near one
   /// encoder count per servo tick of the Touch (0.055 mm at 1 kHz ≈ 0.055 m/s is the raw
   /// quantum; filtered velocities resolve well below it).
   double v_eps_m_per_s{1e-3};
   /// The corrected force is capped at this norm [N], (0, 100]; default the Touch peak 3.3 N
-  /// (hardware.md §5.1).
+  /// (its data sheet, as HapticDeviceSpec::max_force_n).
   double max_force_n{3.3};
   /// A stylus speed above this is a measurement fault: the tick is rejected [m/s], (0, 1e3].
   double max_speed_m_per_s{10.0};

@@ -1,6 +1,7 @@
 #pragma once
 /// Norm-preserving saturation of a force: the direction is kept and the length capped, the step
-/// shared by the virtual coupling and the passivity controller (algorithms.md §4.2).
+/// shared by the virtual coupling (virtual_coupling.h) and the passivity controller
+/// (passivity_observer.h).
 
 #include <Eigen/Core>
 #include <limits>

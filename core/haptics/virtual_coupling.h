@@ -1,6 +1,7 @@
 #pragma once
-/// VirtualCoupling: position-error force feedback for the haptic master (algorithms.md §4.2–4.3),
-/// the force the stylus renders when the slave end effector does not follow its reference.
+/// VirtualCoupling: position-error force feedback for the haptic master (a position–position
+/// virtual coupling: Colgate, Stanley & Brown, IROS 1995; Adams & Hannaford, IEEE T-RA 15(3),
+/// 1999), the force the stylus renders when the slave end effector does not follow its reference.
 ///
 ///   e     = p_actual_B − p_ref_B                                   robot base frame B [m]
 ///   e_db  = 0 if |e| ≤ δ, else (|e| − δ)·e/|e|                     continuous radial deadband
@@ -11,7 +12,8 @@
 ///
 /// Frames: B is the robot base (+X forward, +Y left, +Z up), D the OpenHaptics device frame (+X
 /// right, +Y up, +Z toward the user); R_BD maps device vectors into B (v_B = R_BD·v_D), so forces
-/// go back with R_BDᵀ (hardware.md §6). f_D is the force the device applies to the operator's hand.
+/// go back with R_BDᵀ (core/mapping/frame_mapping.h). f_D is the force the device applies to the
+/// operator's hand.
 ///
 /// Sign: e points from the reference to the actual position. When the operator pushes forward
 /// (+X_B) and the slave is blocked, the reference runs ahead, e points along −X_B and the stylus is
@@ -47,13 +49,14 @@ struct VirtualCouplingParams {
   double stiffness_n_per_m{200.0};  ///< K [robot N per robot m], [0, 1e5]
   double deadband_m{0.004};      ///< δ, radius of the force-free ball around p_ref [m], [0, 0.1]
   double damping_ns_per_m{2.0};  ///< B at the stylus [device N·s/m], [0, 100]
-  /// Cap on |f_D| [device N], (0, 100]; the default is the Touch peak (hardware.md §5.1). Keep it
-  /// at or below HapticDeviceSpec::max_force_n.
+  /// Cap on |f_D| [device N], (0, 100]; the default is the Touch's peak force, 3.3 N (its data
+  /// sheet, core/haptics/haptic_device_spec.h). Keep it at or below HapticDeviceSpec::max_force_n.
   double max_force_n{3.3};
   double force_scale{1.0};  ///< robot N per device N, [1e-6, 1e6]
   double ramp_time_s{0.5};  ///< 0 → 1 ramp after start and clutch release [s], [0, 60]; 0 = none
   /// Device → robot rotation, orthonormal with det +1. Default: operator behind the robot looking
-  /// the same way (hardware.md §6): robot X = −Z_D, robot Y = −X_D, robot Z = +Y_D.
+  /// the same way (FrameMapping's "touch_to_robot", core/mapping/frame_mapping.h): robot X = −Z_D,
+  /// robot Y = −X_D, robot Z = +Y_D.
   Eigen::Matrix3d R_BD{(Eigen::Matrix3d() << 0, 0, -1, -1, 0, 0, 0, 1, 0).finished()};
 
   /// Empty if valid, otherwise the field that is wrong and the expected range.

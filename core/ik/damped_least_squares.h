@@ -1,7 +1,8 @@
 #pragma once
 /// Damped least squares (DLS): the joint velocity q̇ that best produces a task velocity b = A·q̇
 /// for an R×6 task matrix A (R = 6: full pose; R = 3: position only), kept bounded near
-/// singularities (algorithms.md §3.2). With the SVD A = Σᵢ σᵢ·uᵢ·vᵢᵀ:
+/// singularities (Wampler, IEEE TSMC 16(1), 1986; Nakamura & Hanafusa, ASME JDSMC 108(3), 1986).
+/// With the SVD A = Σᵢ σᵢ·uᵢ·vᵢᵀ:
 ///
 ///   q̇ = Σᵢ fᵢ·vᵢ·uᵢᵀ·b,   fᵢ = σᵢ/(σᵢ² + λᵢ²)
 ///

@@ -4,8 +4,9 @@
 /// ResolvedRateIk (damped least squares) implements it; SeikoIk (a QP with the equilibrium of the
 /// contact) will too.
 ///
-/// Conventions (algorithms.md §0): poses and twists are those of E in the robot base B; twists
-/// are [v; ω] with v the velocity of E's origin and ω the angular velocity, both expressed in B.
+/// Conventions (frame names: README.md, Conventions): poses and twists are those of E in the robot
+/// base B; twists are [v; ω] with v the velocity of E's origin and ω the angular velocity, both
+/// expressed in B.
 
 #include "core/status.h"
 #include "core/types.h"

@@ -1,5 +1,7 @@
 #pragma once
-/// ResolvedRateIk: resolved-rate motion control (RRMC, algorithms.md §3.1) as an IkSolver.
+/// ResolvedRateIk: resolved-rate motion control (RRMC: Whitney, IEEE Trans. Man-Machine Systems
+/// 10(2), 1969; in the form of Haviland & Corke, "Manipulator Differential Kinematics, Part I",
+/// IEEE RAM 2023) as an IkSolver.
 ///
 /// One Solve, all in the base frame B with twists [v; ω]:
 ///   1. e = [p* − p; log(R*·Rᵀ)] at the present joints q (position only: e = p* − p)
@@ -40,8 +42,8 @@
 
 namespace teleop {
 
-/// Gains: the error decays by (1 − k·dt) a step, so keep k·dt ≪ 2 (algorithms.md §3.1; at 40 Hz,
-/// k of 2–8 1/s).
+/// Gains: the error decays by (1 − k·dt) a step (forward Euler of ė = −k·e), so keep k·dt ≪ 2 (at
+/// 40 Hz, k of 2–8 1/s).
 struct ResolvedRateIkParams {
   double k_t_per_s{4.0};              ///< translational gain k_t, in [0, 1000] 1/s
   double k_r_per_s{4.0};              ///< rotational gain k_r, in [0, 1000] 1/s

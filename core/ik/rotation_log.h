@@ -1,7 +1,8 @@
 #pragma once
 /// The logarithm of a rotation: the rotation vector θ·a (axis a, angle θ ∈ [0, π]) with
 /// R = exp([θ·a]×). Orientation errors use it as e_R = RotationLog(R_target · Rᵀ), expressed in the
-/// frame both rotations are measured in (algorithms.md §0 and §3.1).
+/// frame both rotations are measured in (the angle-axis error of Haviland & Corke, "Manipulator
+/// Differential Kinematics, Part I", IEEE RAM 2023).
 ///
 /// Accurate over the whole range: near the identity from the skew part of R, near θ = π from its
 /// symmetric part (where the skew part vanishes and only gives the sign). At exactly θ = π both

@@ -1,6 +1,7 @@
 #pragma once
-/// SeikoContactSwitch: when the teleoperated SEIKO presses, and how hard (algorithms.md §1.3,
-/// contact switching and "push mode", for one point contact of the end effector).
+/// SeikoContactSwitch: when the teleoperated SEIKO presses, and how hard (the contact switching and
+/// "push mode" of Rouxel, Ivaldi & Mouret, IEEE RA-L 2024, supplementary §E, and of
+/// SEIKOWrapper.cpp in hucebot/seiko_controller_code, for one point contact of the end effector).
 ///
 ///   free ──(measured contact force ≥ onset_force_n)──▶ contact
 ///   contact ──(the mapped target ≥ release_margin_m above the surface)──▶ free
@@ -18,8 +19,8 @@
 ///
 /// The servos realise SEIKO's force only as well as the model of their stiffness and of the
 /// contact allows (a soft contact gives way, the arm settles). An integral loop on the measured
-/// normal force closes that gap, as the SEIKO controller's force feedback does (algorithms.md
-/// §1.4): while f* > 0, c ← clamp(c + k_i·(f* − f_measured)·dt, ±c_max), and SEIKO is asked for
+/// normal force closes that gap, as the SEIKO controller's force feedback does (RA-L 2024,
+/// eq. 10): while f* > 0, c ← clamp(c + k_i·(f* − f_measured)·dt, ±c_max), and SEIKO is asked for
 /// f* + c (never below 0); c restarts at 0 with each contact and whenever f* is 0. The loop
 /// integrates only while SEIKO's own force λ_z has caught up with what it is asked for (within
 /// 0.1 N): while λ_z is still rate-limited the measured force lags for that reason alone, and

@@ -1,7 +1,8 @@
 #pragma once
 /// SeikoIk: Sequential Equilibrium Inverse Kinematic Optimization for the fixed-base arm
-/// (algorithms.md §1.5–1.7). One QP per control tick solves joint steps Δq and contact-force
-/// steps Δλ together, under the linearised static equilibrium of the arm,
+/// (the SEIKO Retargeting QP of Rouxel, Ivaldi & Mouret, IEEE RA-L 2024, eq. 9, fixed base as in
+/// SEIKOBimanual.cpp of Leph/leph_robot_stuff). One QP per control tick solves joint steps Δq and
+/// contact-force steps Δλ together, under the linearised static equilibrium of the arm,
 ///
 ///   τ⁺ = τ0 + A_τ·x,   τ0 = g(q) − J_pᵀ·R_c·λ,   A_τ = [G(q) − K_F(q), −J_pᵀ·R_c],   x = [Δq; Δλ],
 ///
@@ -12,9 +13,10 @@
 /// contact point is held on the surface (equality), the orientation kept, and λ driven to the
 /// target normal force; always a posture term, Δq and Δλ regularisation and torque minimisation.
 ///
-/// The state (q_d, λ) is integrated by SEIKO itself, not reset from measurements (§1.2). The
-/// torque τ_d of the equilibrium is what the position servos must add: θ_cmd = q_d + K⁻¹·τ_d
-/// (§1.4), which the pipeline applies.
+/// The state (q_d, λ) is integrated by SEIKO itself, not reset from measurements (one SQP step
+/// per tick on its own state, RA-L 2024 §IV-B). The torque τ_d of the equilibrium is what the
+/// position servos must add: θ_cmd = q_d + K⁻¹·τ_d (the joint flexibility model
+/// τ = K·(θ_cmd − θ) of RA-L 2024, eqs. 3–7), which the pipeline applies.
 ///
 /// Step() is noexcept and allocation-free (the QP is preallocated). `chain` must outlive it.
 
@@ -34,14 +36,15 @@ struct SeikoParams {
   /// large wrist motions there) instead of following the target
   double orientation_weight{10.0};
   double posture_weight{0.01};
-  double step_weight{10.0};  ///< Δq regularisation per tick (1e4·dt, algorithms.md §1.5)
+  double step_weight{10.0};  ///< Δq regularisation per tick (1e4·dt, as SEIKOBimanual.cpp)
   double torque_weight{1e-4};
   double force_tangent_weight{1.0};  ///< λ_x, λ_y toward the target (0)
   double force_normal_weight{1e4};   ///< λ_z toward the target normal force ("push mode")
   double force_step_weight{10.0};    ///< Δλ regularisation
   /// per-tick error clamps: they bound each step (0.2 m/s and 2 rad/s at 1 kHz; the SEIKO
-  /// retargeting rate-limits its input to 0.2 m/s, algorithms.md §1.3), which keeps the
-  /// linearisation's residual small and the motion smooth
+  /// retargeting rate-limits its input to 0.2 m/s, SEIKOTalos.hpp in
+  /// hucebot/seiko_controller_code), which keeps the linearisation's residual small and the motion
+  /// smooth
   double position_clamp_m{2e-4};
   /// how far the contact point may be moved back onto its target in one tick [m]
   double contact_clamp_m{5e-5};

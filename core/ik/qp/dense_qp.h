@@ -1,8 +1,8 @@
 #pragma once
 /// A small dense strictly convex QP solver: the dual active-set method of D. Goldfarb and
 /// A. Idnani, "A numerically stable dual method for solving strictly convex quadratic programs",
-/// Math. Programming 27:1–33, 1983 (algorithms.md §1.8). Sized for SEIKO's point-contact QP
-/// (§1.5: 9 variables, 3 equalities, 36 inequalities) but any size works.
+/// Math. Programming 27:1–33, 1983. Sized for SEIKO's point-contact QP (core/ik/seiko_ik.h:
+/// 9 variables, 3 equalities, 36 inequalities) but any size works.
 ///
 /// Problem (constraints are given row-wise, one row per constraint):
 ///
