@@ -44,7 +44,8 @@ std::string Hex(unsigned value) {
   return text;
 }
 
-// the bits of Hardware Error Status (address 70, hardware.md §3.2)
+// the bits of Hardware Error Status (ROBOTIS e-Manual, XM540-W270, Control Table: Hardware Error
+// Status (70))
 std::string HardwareErrorBits(int status) {
   static const char* const kBits[8] = {
       "input voltage",    nullptr,    "overheating", "motor encoder",

@@ -1,7 +1,7 @@
 #pragma once
-/// DynamixelBus: Protocol 2.0 transactions over a SerialPort (hardware.md §3.3): Ping, Read,
-/// Write and Reboot answered by one status packet, Sync Write answered by none, Sync Read answered
-/// by one status packet per ID, in the order of the IDs.
+/// DynamixelBus: Protocol 2.0 transactions over a SerialPort (ROBOTIS e-Manual, Protocol 2.0:
+/// Instruction Details): Ping, Read, Write and Reboot answered by one status packet, Sync Write
+/// answered by none, Sync Read answered by one status packet per ID, in the order of the IDs.
 ///
 /// Every call sends its request and waits at most timeout_s for the replies. A timeout, a reply
 /// that fails its CRC or is malformed, a reply from the wrong ID or with the wrong number of

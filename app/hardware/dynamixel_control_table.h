@@ -1,7 +1,9 @@
 #pragma once
 /// The control-table items of the XM540-W270 / XM430-W350 servos that the arm backend and its
-/// emulator use, with their units (hardware.md §3.2), and the tick ↔ SI conversions of the
-/// Interbotix driver (hardware.md §3.2, "Unit conversions"). Addresses are bytes; sizes in bytes.
+/// emulator use, with their units (ROBOTIS e-Manual, XM540-W270 and XM430-W350: Control Table),
+/// and the tick ↔ SI conversions of the Interbotix driver (the XM model info of DynamixelWorkbench,
+/// dynamixel_workbench_toolbox dynamixel_item.cpp: 2048 ticks at 0 rad, 4096 per turn). Addresses
+/// are bytes; sizes in bytes.
 /// Items below kDxlRamStart are EEPROM: writable only with torque off.
 
 #include <cstdint>
@@ -50,9 +52,11 @@ inline constexpr std::uint16_t kDxlTableSize = 147;
 inline constexpr std::uint8_t kDxlDriveReverse = 0x01;
 inline constexpr std::uint8_t kDxlDriveTimeBased = 0x04;
 inline constexpr std::uint8_t kDxlOperatingPosition = 3;
-/// Time-based profiles take firmware 42 or later (hardware.md §3.2, Drive Mode bit 2).
+/// Time-based profiles take firmware 42 or later (ROBOTIS e-Manual, XM540-W270, Control Table:
+/// Drive Mode (10), bit 2).
 inline constexpr int kDxlMinTimeBasedFirmware = 42;
-/// Profile registers in time-based mode: 0–32737 ms (hardware.md §4.1).
+/// Profile registers in time-based mode: 0–32737 ms (ROBOTIS e-Manual, XM540-W270, Control Table:
+/// Profile Velocity (112)).
 inline constexpr std::uint32_t kDxlMaxProfileMs = 32737;
 
 inline constexpr std::uint16_t kXm540W270Model = 1120;

@@ -1,6 +1,8 @@
 #pragma once
-/// Dynamixel Protocol 2.0 packets (hardware.md §3.3): the CRC, instruction and status packet
-/// encoding with byte stuffing, and decoding of received bytes, one packet or a stream of them.
+/// Dynamixel Protocol 2.0 packets (ROBOTIS e-Manual, Protocol 2.0: Instruction Packet, Status
+/// Packet, Packet Process; ROBOTIS e-Manual, CRC Calculation): the CRC, instruction and status
+/// packet encoding with byte stuffing, and decoding of received bytes, one packet or a stream of
+/// them.
 ///
 ///   FF FF FD 00 | ID | LEN_L LEN_H | INST | [ERR] | PARAM... | CRC_L CRC_H
 ///
@@ -21,7 +23,7 @@
 
 namespace teleop::app {
 
-/// Instruction codes (hardware.md §3.3).
+/// Instruction codes (ROBOTIS e-Manual, Protocol 2.0: Instruction).
 enum class DxlInstruction : std::uint8_t {
   kPing = 0x01,
   kRead = 0x02,
@@ -38,7 +40,8 @@ enum class DxlInstruction : std::uint8_t {
   kBulkWrite = 0x93,
 };
 
-/// The error number in bits 6..0 of a status packet's ERR byte (hardware.md §3.3).
+/// The error number in bits 6..0 of a status packet's ERR byte (ROBOTIS e-Manual, Protocol 2.0:
+/// Status Packet, Error).
 enum class DxlErrorNumber : std::uint8_t {
   kNone = 0x00,
   kResultFail = 0x01,

@@ -123,7 +123,7 @@ void DynamixelRobot::Configure() {
                         ", expected off (253-255): it would execute ID " +
                         std::to_string(secondary) + "'s packets");
     }
-    // time-based profile, the reverse bit as §3.1 says, the other bits as they are
+    // time-based profile, the reverse bit as kVx300sServos says, the other bits as they are
     want_drive[k] =
         static_cast<std::uint8_t>((drive[k] & ~(kDxlDriveReverse | kDxlDriveTimeBased)) |
                                   (s.reverse ? kDxlDriveReverse : 0) | kDxlDriveTimeBased);

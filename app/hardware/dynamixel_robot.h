@@ -1,22 +1,23 @@
 #pragma once
 /// DynamixelRobot: the RobotBackend of the real ViperX 300s, nine Dynamixel X servos on one
-/// Protocol 2.0 bus behind a serial port (hardware.md §3).
+/// Protocol 2.0 bus behind a serial port (ROBOTIS e-Manual, Protocol 2.0).
 ///
-/// Servos (hardware.md §3.1): IDs 1–8 drive the six joints, shoulder and elbow with a shadow
-/// servo each (IDs 3 and 5, Secondary ID = their master's ID, so they execute the master's packets
-/// without replying); ID 9 is the gripper. Only the six primary IDs (1, 2, 4, 6, 7, 8) are
-/// commanded and read.
+/// Servos (Interbotix's interbotix_xsarm_control/config/vx300s.yaml): IDs 1–8 drive the six joints,
+/// shoulder and elbow with a shadow servo each (IDs 3 and 5, Secondary ID = their master's ID, so
+/// they execute the master's packets without replying); ID 9 is the gripper. Only the six primary
+/// IDs (1, 2, 4, 6, 7, 8) are commanded and read.
 ///
 ///   Configure()  opens the port (DeviceError naming the path), pings all nine servos and checks
 ///                their model numbers (1120 XM540-W270, 1020 XM430-W350) and firmware (≥ 42 for
 ///                time-based profiles), checks every Secondary ID (the shadows' = their master,
 ///                the others' off), sets Drive Mode time-based (bit 2) with the reverse bit (bit 0)
-///                where §3.1 has it and Operating Mode position, reads the position limits and
-///                writes Profile Acceleration / Velocity = config.profile in ms (§4.1). Those two
-///                modes are EEPROM, writable only with torque off: torque is turned off (all nine)
-///                only if one of them has to change, so configuring an arm that is already set up
-///                and holding does not drop it. Every failure is a DeviceError naming the port,
-///                the servo ID and what went wrong.
+///                where vx300s.yaml has it and Operating Mode position, reads the position limits
+///                and writes Profile Acceleration / Velocity = config.profile in ms (as
+///                Interbotix's set_trajectory_time, interbotix_xs_modules arm.py). Those two modes
+///                are EEPROM, writable only with torque off: torque is turned off (all nine) only
+///                if one of them has to change, so configuring an arm that is already set up and
+///                holding does not drop it. Every failure is a DeviceError naming the port, the
+///                servo ID and what went wrong.
 ///   Activate()   goal := present position for every servo (no jump), then torque on.
 ///   Write()      only when command.issued: one Sync Write of addresses 108..119 (Profile
 ///                Acceleration, Profile Velocity, Goal Position) to the six primary IDs; the
@@ -29,7 +30,8 @@
 ///                100 Hz by default, as Interbotix's driver); in between the latest state is
 ///                returned with its own t_s. X_BE is FK of the measured q; valid is true.
 ///   Deactivate() holds; torque stays on unless torque_off_on_deactivate, because without torque
-///                the arm falls (about 4 N·m of gravity on the shoulder, hardware.md §1.3).
+///                the arm falls (about 4 N·m of gravity on the shoulder at the zero pose:
+///                GravityTorques, core/dynamics/gravity.h).
 ///
 /// Hold = goal := the latest present position read (one Sync Write). The arm holds when no
 /// command has been issued for stale_command_s after the last one (Write returns kStaleInput until
@@ -44,7 +46,8 @@
 ///
 /// effort = Present Current × torque constant, twice that on shoulder and elbow (the shadow,
 /// whose current is not read, is taken to share the load equally). The torque constants default
-/// to stall torque / stall current at 12 V (hardware.md §3.1): a linear approximation.
+/// to stall torque / stall current at 12 V (ROBOTIS e-Manual, XM540-W270 and XM430-W350,
+/// Specifications: 10.6 N·m at 4.4 A, 4.1 N·m at 2.3 A): a linear approximation.
 ///
 /// No force sensor: f_contact_B is zero and in_contact false.
 ///
@@ -64,7 +67,8 @@
 
 namespace teleop::app {
 
-/// One servo of the arm (hardware.md §3.1).
+/// One servo of the arm (Interbotix vx300s.yaml; the models as in Trossen's interbotix_xsarms_docs,
+/// docs/_data/servos_vx300s.csv).
 struct DynamixelServoSpec {
   std::uint8_t id;
   const char* name;
@@ -88,7 +92,7 @@ inline constexpr std::array<DynamixelServoSpec, 9> kVx300sServos = {{
 }};
 
 struct DynamixelRobotConfig {
-  std::string port{"/dev/ttyDXL"};  ///< the U2D2's udev name (hardware.md §3.1)
+  std::string port{"/dev/ttyDXL"};  ///< the U2D2's udev name (vx300s.yaml `port`)
   int baud{1000000};                ///< bus speed [bit/s]; SerialPort::IsSupportedBaud
   double timeout_s{0.01};           ///< per attempt, in (0, 1]
   int max_retries{2};               ///< further attempts per transaction, 0–10

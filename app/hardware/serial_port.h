@@ -1,7 +1,7 @@
 #pragma once
 /// SerialPort: a POSIX serial device (a USB adapter such as the U2D2, or a pseudo-terminal) in
 /// raw mode, 8 data bits, no parity, one stop bit, no flow control, at a standard baud rate
-/// (1 Mbps by default, the ViperX bus speed, hardware.md §3.1).
+/// (1 Mbps by default, the ViperX bus speed: Baud Rate 3 in Interbotix vx300s.yaml).
 ///
 /// Opening throws DeviceError naming the path. WriteAll, Read and FlushInput are noexcept, do not
 /// allocate, and wait at most the time they are given (poll), so a transaction on the real-time

@@ -1,8 +1,9 @@
 #pragma once
 /// TouchDevice: the Geomagic Touch (formerly Phantom Omni) through the OpenHaptics HD API, the
-/// master of a live run (hardware.md §5).
+/// master of a live run (OpenHaptics 3.4, HD API: HD/hd.h).
 ///
-/// Construction opens the device and starts its servo loop, in the order of hardware.md §5.2:
+/// Construction opens the device and starts its servo loop, in the order the ROS Touch driver uses
+/// (omni_state.cpp of bharatm11/Geomagic_Touch_ROS_Drivers):
 /// hdInitDevice, the nominal limits into spec() (HD_NOMINAL_MAX_FORCE, ..._CONTINUOUS_FORCE,
 /// ..._STIFFNESS, HD_USABLE_WORKSPACE_DIMENSIONS, HD_UPDATE_RATE), hdEnable(HD_FORCE_OUTPUT),
 /// hdStartScheduler, calibration (hdCheckCalibration / hdUpdateCalibration in the servo thread),
@@ -18,10 +19,10 @@
 /// frame reports an HD error publishes no sample (a device that keeps failing goes stale).
 ///
 /// Frames and units: frame D is the OpenHaptics device frame, +X to the user's right, +Y up,
-/// +Z toward the user (hardware.md §5.3), the frame of FrameMapping's "touch_to_robot" preset.
-/// Positions are metres (HD millimetres are converted here), R_DS is the stylus orientation (the
-/// rotation of HD_CURRENT_TRANSFORM, read column-major), joint angles are HD's in rad, forces N.
-/// Button 1 is the clutch, button 2 is passed through.
+/// +Z toward the user (OpenHaptics' device frame; omni_state.cpp's axis swaps agree), the frame of
+/// FrameMapping's "touch_to_robot" preset. Positions are metres (HD millimetres are converted
+/// here), R_DS is the stylus orientation (the rotation of HD_CURRENT_TRANSFORM, read column-major),
+/// joint angles are HD's in rad, forces N. Button 1 is the clutch, button 2 is passed through.
 ///
 /// Time: samples and forces are stamped with a monotonic clock (steady_clock by default; tests
 /// inject their own). hdGetSchedulerTimeStamp cannot serve: it is the time since the start of the
