@@ -117,7 +117,8 @@ class DynamixelBusTest : public ::testing::Test {
 };
 
 TEST_F(DynamixelBusTest, PingsEveryServoOfTheArm) {
-  // hardware.md §3.1: IDs 1–8 XM540-W270 (1120) but wrist_rotate, 8 and 9 XM430-W350 (1020)
+  // vx300s.yaml, servos_vx300s.csv: IDs 1–7 XM540-W270 (1120), 8 (wrist_rotate) and 9 XM430-W350
+  // (1020)
   const int models[9] = {1120, 1120, 1120, 1120, 1120, 1120, 1120, 1020, 1020};
   for (std::uint8_t id = 1; id <= 9; ++id) {
     DxlPingInfo info;
@@ -142,7 +143,7 @@ TEST_F(DynamixelBusTest, ReadsAndWritesWithStatus) {
   EXPECT_EQ(emulator_.Register(6, {65, 1}), 1u);
   std::uint8_t modes[3];
   ASSERT_TRUE(bus_.Read(2, kDxlDriveMode.address, 3, modes).ok());
-  EXPECT_EQ(modes[0], 1);    // shoulder: reverse (hardware.md §3.1)
+  EXPECT_EQ(modes[0], 1);    // shoulder: reverse (vx300s.yaml)
   EXPECT_EQ(modes[1], 3);    // position mode
   EXPECT_EQ(modes[2], 255);  // no Secondary ID
   EXPECT_EQ(bus_.ReadOrThrow(3, kDxlSecondaryId.address, 1), 2u);  // the shoulder's shadow
@@ -190,7 +191,8 @@ TEST_F(DynamixelBusTest, SyncWriteAndSyncReadInTheOrderOfTheIds) {
   EXPECT_EQ(emulator_.goal_sync_writes(), 1);
   EXPECT_EQ(emulator_.Register(1, kDxlGoalPosition), 2100u);
   EXPECT_EQ(emulator_.Register(6, kDxlGoalPosition), 1900u);
-  // the profile registers are 0: the servos step to the goal (hardware.md §4.1)
+  // the profile registers are 0: the servos step to the goal (ROBOTIS e-Manual, Control Table:
+  // Profile Velocity (112))
   const std::uint8_t order[4] = {6, 4, 1, 9};
   std::uint8_t positions[16];
   ASSERT_TRUE(bus_.SyncRead(kDxlPresentPosition.address, 4, order, 4, positions).ok());

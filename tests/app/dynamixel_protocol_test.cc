@@ -1,5 +1,6 @@
-// Dynamixel Protocol 2.0 packets: the CRC, the worked examples of the fact sheet byte for byte,
-// byte stuffing, and a decoder that survives truncated, corrupted and random input.
+// Dynamixel Protocol 2.0 packets: the CRC, the worked examples of the ROBOTIS e-Manual (Protocol
+// 2.0, Instruction Details) and a few computed ones byte for byte, byte stuffing, and a decoder
+// that survives truncated, corrupted and random input.
 #include "app/hardware/dynamixel_protocol.h"
 
 #include <gtest/gtest.h>
@@ -19,7 +20,8 @@ Bytes ToVector(const DxlBytes& b) { return Bytes(b.data.begin(), b.data.begin() 
 
 Bytes Params(const DxlPacket& p) { return Bytes(p.params.begin(), p.params.begin() + p.n_params); }
 
-// the bitwise form of the CRC (hardware.md §3.3), an independent reference for the table form
+// the bitwise form of the CRC (polynomial 0x8005, initial 0, most significant bit first), an
+// independent reference for the table form
 std::uint16_t BitwiseCrc(const Bytes& bytes) {
   unsigned crc = 0;
   for (std::uint8_t byte : bytes) {
@@ -49,8 +51,9 @@ DxlPacket DecodeInstructionOk(const Bytes& bytes) {
 
 TEST(DynamixelCrc, CheckValueAndTableEntries) {
   const Bytes check = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
-  EXPECT_EQ(Crc16(check.data(), check.size()), 0xFEE8);  // CRC-16/BUYPASS, hardware.md §3.3
-  // table[0..7] of the ROBOTIS SDK: the CRC of the single byte n (hardware.md §3.3)
+  EXPECT_EQ(Crc16(check.data(), check.size()), 0xFEE8);  // CRC-16/BUYPASS (RevEng catalogue)
+  // table[0..7] of the ROBOTIS SDK (DynamixelSDK protocol2_packet_handler.cpp, updateCRC; the
+  // ROBOTIS e-Manual, CRC Calculation): the CRC of the single byte n
   const std::uint16_t table[8] = {0x0000, 0x8005, 0x800F, 0x000A, 0x801B, 0x001E, 0x0014, 0x8011};
   for (std::uint8_t n = 0; n < 8; ++n) EXPECT_EQ(Crc16(&n, 1), table[n]) << int{n};
   // continuing from a partial CRC is the same as one pass
@@ -67,15 +70,16 @@ TEST(DynamixelCrc, TableFormEqualsTheBitwiseFormOnRandomInputs) {
   }
 }
 
-// ---- every worked example of hardware.md §3.3, as exact bytes ----
+// ---- worked examples as exact bytes: the ROBOTIS e-Manual's (Protocol 2.0, Instruction Details)
+// and computed ones (their CRCs are BitwiseCrc's) ----
 
 TEST(DynamixelPacketExamples, Ping) {
   DxlBytes b;
   ASSERT_TRUE(EncodePing(1, &b));
-  // hardware.md §3.3: Ping ID 1
+  // e-Manual, Ping example 1: Ping ID 1
   EXPECT_EQ(ToVector(b), (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x03, 0x00, 0x01, 0x19, 0x4E}));
   ASSERT_TRUE(EncodePing(kDxlBroadcastId, &b));
-  // hardware.md §3.3: Ping broadcast
+  // e-Manual, Ping example 2: Ping broadcast
   EXPECT_EQ(ToVector(b), (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0xFE, 0x03, 0x00, 0x01, 0x31, 0x42}));
   const DxlPacket p = DecodeInstructionOk(ToVector(b));
   EXPECT_EQ(p.id, 0xFE);
@@ -84,7 +88,7 @@ TEST(DynamixelPacketExamples, Ping) {
 }
 
 TEST(DynamixelPacketExamples, PingStatusCarriesModelAndFirmware) {
-  // hardware.md §3.3: Ping status from ID 1 (XM430-W210, model 1030, firmware 38)
+  // e-Manual, Ping example 1: the status from ID 1 (XM430-W210, model 1030, firmware 38)
   const Bytes bytes = {0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x07, 0x00,
                        0x55, 0x00, 0x06, 0x04, 0x26, 0x65, 0x5D};
   const DxlPacket p = DecodeStatusOk(bytes);
@@ -102,10 +106,10 @@ TEST(DynamixelPacketExamples, PingStatusCarriesModelAndFirmware) {
 TEST(DynamixelPacketExamples, ReadPresentPositionAndItsStatus) {
   DxlBytes b;
   ASSERT_TRUE(EncodeRead(1, kDxlPresentPosition.address, 4, &b));
-  // hardware.md §3.3: Read Present Position (132, 4 B) ID 1
+  // e-Manual, Read example: Read Present Position (132, 4 B) ID 1
   EXPECT_EQ(ToVector(b), (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x07, 0x00, 0x02, 0x84, 0x00, 0x04,
                                 0x00, 0x1D, 0x15}));
-  // hardware.md §3.3: its status, value 166
+  // e-Manual, Read example: its status, value 166
   const Bytes status = {0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x08, 0x00, 0x55,
                         0x00, 0xA6, 0x00, 0x00, 0x00, 0x8C, 0xC0};
   const DxlPacket p = DecodeStatusOk(status);
@@ -122,27 +126,27 @@ TEST(DynamixelPacketExamples, WritesOfSingleItems) {
   std::uint8_t data[4];
   PutLittleEndian(512, 4, data);
   ASSERT_TRUE(EncodeWrite(1, kDxlGoalPosition.address, data, 4, &b));
-  // hardware.md §3.3: Write Goal Position 512 to ID 1
+  // e-Manual, Write example: Write Goal Position 512 to ID 1
   EXPECT_EQ(ToVector(b), (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x09, 0x00, 0x03, 0x74, 0x00, 0x00,
                                 0x02, 0x00, 0x00, 0xCA, 0x89}));
   const std::uint8_t one = 1;
   ASSERT_TRUE(EncodeWrite(1, kDxlTorqueEnable.address, &one, 1, &b));
-  // hardware.md §3.3: Torque Enable = 1 (64) on ID 1
+  // computed: Torque Enable = 1 (64) on ID 1
   EXPECT_EQ(ToVector(b),
             (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x06, 0x00, 0x03, 0x40, 0x00, 0x01, 0xDB, 0x66}));
   const std::uint8_t four = 4;
   ASSERT_TRUE(EncodeWrite(1, kDxlDriveMode.address, &four, 1, &b));
-  // hardware.md §3.3: Drive Mode = 4 (time-based, normal) on ID 1
+  // computed: Drive Mode = 4 (time-based, normal) on ID 1
   EXPECT_EQ(ToVector(b),
             (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x06, 0x00, 0x03, 0x0A, 0x00, 0x04, 0x4E, 0xE3}));
   PutLittleEndian(300, 4, data);
   ASSERT_TRUE(EncodeWrite(1, kDxlProfileAcceleration.address, data, 4, &b));
-  // hardware.md §3.3: Profile Acceleration = 300 ms (108) on ID 1
+  // computed: Profile Acceleration = 300 ms (108) on ID 1
   EXPECT_EQ(ToVector(b), (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x09, 0x00, 0x03, 0x6C, 0x00, 0x2C,
                                 0x01, 0x00, 0x00, 0xE1, 0x39}));
   PutLittleEndian(2000, 4, data);
   ASSERT_TRUE(EncodeWrite(2, kDxlProfileVelocity.address, data, 4, &b));
-  // hardware.md §3.3: Profile Velocity = 2000 ms (112) on ID 2
+  // computed: Profile Velocity = 2000 ms (112) on ID 2
   const Bytes velocity = {0xFF, 0xFF, 0xFD, 0x00, 0x02, 0x09, 0x00, 0x03,
                           0x70, 0x00, 0xD0, 0x07, 0x00, 0x00, 0x90, 0x89};
   EXPECT_EQ(ToVector(b), velocity);
@@ -155,12 +159,12 @@ TEST(DynamixelPacketExamples, WritesOfSingleItems) {
 TEST(DynamixelPacketExamples, StatusWithoutErrorOrDataAndReboot) {
   DxlBytes b;
   ASSERT_TRUE(EncodeStatus(1, 0, nullptr, 0, &b));
-  // hardware.md §3.3: Status, no error, no data (ID 1)
+  // e-Manual, Write example: its status, no error, no data (ID 1)
   const Bytes status = {0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x04, 0x00, 0x55, 0x00, 0xA1, 0x0C};
   EXPECT_EQ(ToVector(b), status);
   EXPECT_EQ(DecodeStatusOk(status).n_params, 0u);
   ASSERT_TRUE(EncodeReboot(1, &b));
-  // hardware.md §3.3: Reboot ID 1
+  // e-Manual, Reboot example: Reboot ID 1
   EXPECT_EQ(ToVector(b), (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x03, 0x00, 0x08, 0x2F, 0x4E}));
 }
 
@@ -168,12 +172,12 @@ TEST(DynamixelPacketExamples, SyncReadSyncWriteAndBulkRead) {
   DxlBytes b;
   const std::uint8_t two[2] = {1, 2};
   ASSERT_TRUE(EncodeSyncRead(kDxlPresentPosition.address, 4, two, 2, &b));
-  // hardware.md §3.3: Sync Read 132/4 B from IDs 1, 2
+  // e-Manual, Sync Read example: Sync Read 132/4 B from IDs 1, 2
   EXPECT_EQ(ToVector(b), (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0xFE, 0x09, 0x00, 0x82, 0x84, 0x00, 0x04,
                                 0x00, 0x01, 0x02, 0xCE, 0xFA}));
   const std::uint8_t nine[9] = {1, 2, 3, 4, 5, 6, 7, 8, 9};
   ASSERT_TRUE(EncodeSyncRead(kDxlPresentCurrent.address, 12, nine, 9, &b));
-  // hardware.md §3.3: Sync Read 126/12 B (Interbotix joint-state block), IDs 1–9
+  // computed: Sync Read 126/12 B (Interbotix joint-state block), IDs 1–9
   EXPECT_EQ(ToVector(b),
             (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0xFE, 0x10, 0x00, 0x82, 0x7E, 0x00, 0x0C, 0x00,
                    0x01, 0x02, 0x03, 0x04, 0x05, 0x06, 0x07, 0x08, 0x09, 0x38, 0x58}));
@@ -181,7 +185,7 @@ TEST(DynamixelPacketExamples, SyncReadSyncWriteAndBulkRead) {
   PutLittleEndian(150, 4, goals);
   PutLittleEndian(170, 4, goals + 4);
   ASSERT_TRUE(EncodeSyncWrite(kDxlGoalPosition.address, 4, two, 2, goals, &b));
-  // hardware.md §3.3: Sync Write Goal Position ID1 = 150, ID2 = 170
+  // e-Manual, Sync Write example: Goal Position ID1 = 150, ID2 = 170
   const Bytes sync_write = {0xFF, 0xFF, 0xFD, 0x00, 0xFE, 0x11, 0x00, 0x83, 0x74, 0x00, 0x04, 0x00,
                             0x01, 0x96, 0x00, 0x00, 0x00, 0x02, 0xAA, 0x00, 0x00, 0x00, 0x82, 0x87};
   EXPECT_EQ(ToVector(b), sync_write);
@@ -190,7 +194,7 @@ TEST(DynamixelPacketExamples, SyncReadSyncWriteAndBulkRead) {
   EXPECT_EQ(p.n_params, 14u);
   const std::uint8_t bulk[10] = {0x01, 0x90, 0x00, 0x02, 0x00, 0x02, 0x92, 0x00, 0x01, 0x00};
   ASSERT_TRUE(EncodeInstruction(kDxlBroadcastId, DxlInstruction::kBulkRead, bulk, 10, &b));
-  // hardware.md §3.3: Bulk Read ID1 144/2 B, ID2 146/1 B
+  // e-Manual, Bulk Read example: ID1 144/2 B, ID2 146/1 B
   EXPECT_EQ(ToVector(b), (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0xFE, 0x0D, 0x00, 0x92, 0x01, 0x90,
                                 0x00, 0x02, 0x00, 0x02, 0x92, 0x00, 0x01, 0x00, 0x1A, 0x05}));
 }
@@ -199,8 +203,8 @@ TEST(DynamixelPacketExamples, StuffingOfAHeaderInsideTheParameters) {
   DxlBytes b;
   const std::uint8_t data[4] = {0xFF, 0xFF, 0xFD, 0x00};
   ASSERT_TRUE(EncodeWrite(1, kDxlGoalPosition.address, data, 4, &b));
-  // hardware.md §3.3: Write 116 with data FF FF FD 00, ID 1: LEN becomes 0x0A, CRC over the
-  // stuffed bytes
+  // computed (e-Manual, Packet Process: byte stuffing): Write 116 with data FF FF FD 00, ID 1:
+  // LEN becomes 0x0A, CRC over the stuffed bytes
   const Bytes stuffed = {0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x0A, 0x00, 0x03, 0x74,
                          0x00, 0xFF, 0xFF, 0xFD, 0xFD, 0x00, 0x21, 0xE7};
   EXPECT_EQ(ToVector(b), stuffed);
@@ -209,7 +213,7 @@ TEST(DynamixelPacketExamples, StuffingOfAHeaderInsideTheParameters) {
 }
 
 TEST(DynamixelControlTable, AddressesAndConversionsOfTheFactSheet) {
-  // hardware.md §3.2
+  // ROBOTIS e-Manual, XM540-W270 / XM430-W350, Control Table
   EXPECT_EQ(kDxlModelNumber.address, 0);
   EXPECT_EQ(kDxlDriveMode.address, 10);
   EXPECT_EQ(kDxlOperatingMode.address, 11);
@@ -226,7 +230,8 @@ TEST(DynamixelControlTable, AddressesAndConversionsOfTheFactSheet) {
   EXPECT_EQ(kDxlPresentPosition.address, 132);
   EXPECT_EQ(kXm540W270Model, 1120);
   EXPECT_EQ(kXm430W350Model, 1020);
-  // hardware.md §3.2, unit conversions: 0.00153398 rad per tick, 0.0239808 rad/s per unit
+  // DynamixelWorkbench's XM conversions: 2π/4096 = 0.00153398 rad per tick, 0.229 rpm =
+  // 0.0239808 rad/s per unit
   EXPECT_NEAR(kDxlRadPerTick, 0.00153398, 1e-8);
   EXPECT_NEAR(kDxlRadPerSPerVelocityUnit, 0.0239808, 1e-7);
   EXPECT_EQ(kDxlAmpsPerCurrentUnit, 0.00269);

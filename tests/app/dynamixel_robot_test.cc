@@ -23,11 +23,11 @@ namespace {
 using testing::DynamixelEmulator;
 using testing::DynamixelEmulatorOptions;
 
-constexpr double kTick = 2.0 * M_PI / 4096.0;  // hardware.md §3.2: 0.00153398 rad per tick
-// the primary servo of each joint and its shadow (hardware.md §3.1)
+constexpr double kTick = 2.0 * M_PI / 4096.0;  // 4096 per turn: 0.00153398 rad per tick
+// the primary servo of each joint and its shadow (Interbotix vx300s.yaml)
 constexpr int kPrimary[6] = {1, 2, 4, 6, 7, 8};
 
-// Menagerie 'home' keyframe (hardware.md §1.3)
+// the 'home' keyframe of MuJoCo Menagerie's trossen_vx300s/vx300s.xml
 JointVector Home() { return (JointVector() << 0.0, -0.96, 1.16, 0.0, -0.3, 0.0).finished(); }
 
 std::int32_t Ticks(double q) { return static_cast<std::int32_t>(std::lround(q / kTick + 2048.0)); }
@@ -89,11 +89,12 @@ TEST_F(DynamixelRobotTest, ConfigureSetsTimeBasedProfilesAndPositionMode) {
   DynamixelRobot robot(chain_, Config());
   robot.Configure();
   for (int id = 1; id <= 9; ++id) {
-    // hardware.md §3.1: reverse on shoulder (2), elbow (4), wrist_angle (7); §4.1: + 4 time-based
+    // vx300s.yaml: reverse on shoulder (2), elbow (4), wrist_angle (7); + 4 time-based (ROBOTIS
+    // e-Manual, Control Table: Drive Mode (10), bit 2)
     const bool reverse = id == 2 || id == 4 || id == 7;
     EXPECT_EQ(emulator_.Register(id, kDxlDriveMode), reverse ? 5u : 4u) << id;
     EXPECT_EQ(emulator_.Register(id, kDxlOperatingMode), 3u) << id;
-    // hardware.md §4.1: Profile Acceleration / Velocity = accel / moving time in ms
+    // as Interbotix's set_trajectory_time: Profile Acceleration / Velocity = accel / moving [ms]
     EXPECT_EQ(emulator_.Register(id, kDxlProfileAcceleration), 50u) << id;
     EXPECT_EQ(emulator_.Register(id, kDxlProfileVelocity), 100u) << id;
     // the modes had to change, so torque went off
@@ -211,7 +212,8 @@ TEST_F(DynamixelRobotTest, AGoalIsReachedAlongTheTimeProfile) {
     goal_quantized[j] = (Ticks(goal[j]) - 2048) * kTick;
   }
   EXPECT_EQ(emulator_.goal_sync_writes(), 2);  // Activate's and this one
-  // the servo's trapezoid (hardware.md §4.1), as the core models it
+  // the servo's trapezoid (ROBOTIS e-Manual, Control Table: Profile Velocity (112)), as the core
+  // models it
   TimeProfile profile({0.1, 0.05});
   profile.Reset(0.0, state.q);
   profile.SetGoal(0.0, goal_quantized);
@@ -282,7 +284,8 @@ TEST_F(DynamixelRobotTest, EffortIsCurrentTimesTorqueConstantTwiceForDualJoints)
   emulator_.SetPhysicalCurrent(8, 50);
   RobotState state;
   ASSERT_TRUE(robot.Read(0.0, &state).ok());
-  // hardware.md §3.1/§3.2: 2.69 mA per unit; 10.6 N·m / 4.4 A (XM540-W270), 4.1 / 2.3 (XM430)
+  // ROBOTIS e-Manual, XM540-W270 / XM430-W350: 2.69 mA per unit; stall 10.6 N·m / 4.4 A
+  // (XM540-W270), 4.1 / 2.3 (XM430) at 12 V
   EXPECT_NEAR(state.effort[0], 20 * 2.69e-3 * 10.6 / 4.4, 1e-12);
   EXPECT_NEAR(state.effort[1], 100 * 2.69e-3 * 2 * 10.6 / 4.4, 1e-12);
   EXPECT_NEAR(state.effort[5], 50 * 2.69e-3 * 4.1 / 2.3, 1e-12);
@@ -316,9 +319,10 @@ TEST_F(DynamixelRobotTest, GoalsAreClampedToTheJointLimitsAndTheServoLimits) {
   goal[2] = 2.0;
   const Status s = robot.Write(0.0, Command(goal));
   EXPECT_EQ(s.code, StatusCode::kLimited);
-  // shoulder: URDF lower limit −1.850049 rad (hardware.md §1.1) → tick 842
+  // shoulder: URDF lower limit −1.850049 rad (models/vx300s/vx300s.urdf) → tick 842
   EXPECT_EQ(emulator_.Register(2, kDxlGoalPosition), 842u);
-  // elbow: the URDF upper limit 1.605703 rad would round to 3095, past the servo's 3094 (§3.1)
+  // elbow: the URDF upper limit 1.605703 rad would round to 3095, past the servo's 3094 (its Max
+  // Position Limit, vx300s.yaml)
   EXPECT_EQ(emulator_.Register(4, kDxlGoalPosition), 3094u);
 }
 

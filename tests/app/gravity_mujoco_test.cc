@@ -32,8 +32,8 @@ TEST(GravityMujocoTest, MatchesMujocoRneAtZeroVelocity) {
     const JointVector g = GravityTorques(chain, q, Eigen::Map<Eigen::Vector3d>(model->opt.gravity));
     for (int i = 0; i < kNumArmJoints; ++i) ASSERT_NEAR(g[i], rne[i], 1e-9) << "joint " << i;
   }
-  // fact sheet §1.3: zero-pose holding torques of the Menagerie model (shoulder −3.956,
-  // elbow −3.104 N·m) differ only by the Menagerie's fused gripper; ours must be close
+  // zero-pose holding torques (qfrc_bias) of MuJoCo Menagerie's trossen_vx300s model (shoulder
+  // −3.956, elbow −3.104 N·m) differ only by the Menagerie's fused gripper; ours must be close
   const JointVector g0 = GravityTorques(chain, JointVector::Zero());
   EXPECT_NEAR(g0[1], -3.956, 0.05);
   EXPECT_NEAR(g0[2], -3.104, 0.05);

@@ -1,5 +1,6 @@
 // DenseQpSolver against Ipopt (the test-only oracle, tests/support/ipopt_qp.h) on seeded random
-// QPs of SEIKO's size (algorithms.md §1.5, §1.8 verification (b)): the minimizers agree to 1e-6.
+// QPs of SEIKO's size (9 variables, 3 equalities, 36 inequalities: core/ik/seiko_ik.h): the
+// minimizers agree to 1e-6.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>

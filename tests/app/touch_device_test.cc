@@ -65,7 +65,7 @@ std::string MessageOf(const std::function<void()>& f) {
   return "(no DeviceError)";
 }
 
-// ---- opening: the HD sequence of hardware.md §5.2 ---------------------------------------------
+// ---- opening: the HD sequence of omni_state.cpp (bharatm11/Geomagic_Touch_ROS_Drivers) ------
 
 TEST_F(TouchDeviceTest, OpensInTheHdOrderAndTakesItsLimitsFromTheDevice) {
   hd::DeviceScript script;
@@ -91,7 +91,7 @@ TEST_F(TouchDeviceTest, OpensInTheHdOrderAndTakesItsLimitsFromTheDevice) {
   EXPECT_TRUE(r.force_output_enabled);
   EXPECT_TRUE(r.scheduler_running);
   EXPECT_EQ(r.async_scheduled, 1);
-  EXPECT_EQ(r.last_async_priority, 65535);  // HD_MAX_SCHEDULER_PRIORITY, hardware.md §5.2
+  EXPECT_EQ(r.last_async_priority, 65535);  // HD_MAX_SCHEDULER_PRIORITY (OpenHaptics)
   ASSERT_TRUE(hd::WaitForTicks(5));
   EXPECT_GE(device->servo_ticks(), 5);
   EXPECT_EQ(device->servo_errors(), 0);
@@ -217,7 +217,7 @@ TEST_F(TouchDeviceTest, PositionArrivesInMetresAndJointAnglesAsTheyAre) {
 
 TEST_F(TouchDeviceTest, RotationIsReadFromTheColumnMajorTransform) {
   auto device = Open();
-  // 90° about +Y (device up): +X_S points along −Z_D, +Z_S along +X_D (hardware.md §5.3 axes)
+  // 90° about +Y (device up): +X_S points along −Z_D, +Z_S along +X_D (OpenHaptics device axes)
   Eigen::Matrix3d R_DS;
   R_DS << 0, 0, 1,  //
       0, 1, 0,      //

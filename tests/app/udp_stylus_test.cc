@@ -592,7 +592,7 @@ TEST(UdpStylusTest, ForceGoesBackToTheSenderClampedAndNaNAsZero) {
   EXPECT_EQ(f.t_s, 0.25);
   EXPECT_EQ(f.f_D_n, (std::array<double, 3>{1.0, 2.0, 2.0}));
 
-  // hardware.md §5.1: the Touch's peak force 3.3 N is the default spec's limit
+  // the Touch's peak force 3.3 N (its data sheet) is the default spec's limit
   stylus.WriteForce(0.26, Eigen::Vector3d(10.0, 0.0, 0.0));
   ASSERT_TRUE(peer.Receive(&f));
   EXPECT_EQ(f.sequence, 1u);

@@ -27,7 +27,8 @@ TEST(UrdfChainLoaderTest, ShippedUrdfIsThePublishedChain) {
 }
 
 TEST(UrdfChainLoaderTest, LumpedMassesAddUpToTheMovingLinks) {
-  // URDF link masses (fact sheet §1.2): everything but base_link moves with the arm.
+  // URDF link masses (Interbotix vx300s.urdf.xacro, as models/vx300s/vx300s.urdf): everything but
+  // base_link moves with the arm.
   const double moving_mass = 0.798614 + 0.792592 + 0.322228 + 0.414823 + 0.115395 + 0.097666 +
                              0.008009 + 0.150986 + 2 * 0.034796 + 3 * 0.001;
   const SerialChain chain = LoadUrdfChain(DefaultUrdfPath());

@@ -1,4 +1,4 @@
-// One SEIKO-sized QP solve (algorithms.md §1.5: 9 variables, 3 equalities, 36 inequalities):
+// One SEIKO-sized QP solve (core/ik/seiko_ik.h: 9 variables, 3 equalities, 36 inequalities):
 // our DenseQpSolver (Goldfarb–Idnani) next to Ipopt 3.11 (tests/support/ipopt_qp.h, the test
 // oracle) on the same 64 seeded random strictly convex QPs (tests/support/random_qp.h), cycled.
 // Before timing, main() checks that both give the same x to 1e-6 on all of them, and stops if not.

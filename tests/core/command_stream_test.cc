@@ -25,7 +25,7 @@ JointVector Joint0(double value) {
   return q;
 }
 
-// ViperX 300s URDF joint limits (hardware.md §1.1)
+// ViperX 300s URDF joint limits (models/vx300s/vx300s.urdf)
 CommandStreamParams Vx300sParams() {
   CommandStreamParams params;
   params.lower_rad << -3.141583, -1.850049, -1.762783, -3.141583, -1.867502, -3.141583;
@@ -111,7 +111,7 @@ TEST(CommandStreamTest, CommandsCarryTheProfileAndTheLastCommandBetweenTicks) {
   EXPECT_EQ(out.q_goal, Joint0(0.3));
   EXPECT_EQ(out.t_s, 0.0);
   EXPECT_EQ(stream.last_command().q_goal, Joint0(0.3));
-  // the default is the original system's 0.15 s / 0.075 s (algorithms.md §5.1)
+  // the default is the original system's 0.15 s / 0.075 s (core/command/command_stream.h)
   CommandStream defaults;
   defaults.Update(0.0, JointVector::Zero(), true, &out);
   EXPECT_EQ(out.moving_time_s, 0.15);
@@ -287,8 +287,9 @@ SineResponse MeasureSineResponse(const CommandStreamParams& params, double frequ
 }
 
 TEST(CommandStreamTest, FortyHertzStreamLagsASineByMoreThanHalfTheMovingTime) {
-  // algorithms.md §5.3: 0.5 Hz sine, 40 Hz goals, T = 0.15 s, trapezoid with velocity kept
-  // continuous: lag 114 ms, amplitude ratio 0.993 (t_a = 0.075 s); expect 0.11–0.16 s, not T/2
+  // an independent simulation of the same model (0.5 Hz sine, 40 Hz goals, T = 0.15 s, trapezoid
+  // with velocity kept continuous) gave lag 114 ms, amplitude ratio 0.993 (t_a = 0.075 s); expect
+  // 0.11–0.16 s, not T/2
   const SineResponse response = MeasureSineResponse(CommandStreamParams{}, 0.5, 0.5, 1, 3);
   ::testing::Test::RecordProperty("lag_s", std::to_string(response.lag_s));
   ::testing::Test::RecordProperty("amplitude_ratio", std::to_string(response.amplitude_ratio));
@@ -301,7 +302,7 @@ TEST(CommandStreamTest, FortyHertzStreamLagsASineByMoreThanHalfTheMovingTime) {
 }
 
 TEST(CommandStreamTest, ShorterAccelTimeLagsMore) {
-  // algorithms.md §5.3, same model with t_a = 0.0375 s: lag 129 ms, amplitude ratio 0.959
+  // the same simulation with t_a = 0.0375 s: lag 129 ms, amplitude ratio 0.959
   CommandStreamParams params;
   params.profile.accel_time_s = 0.0375;
   const SineResponse response = MeasureSineResponse(params, 0.5, 0.5, 1, 3);

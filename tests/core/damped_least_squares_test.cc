@@ -20,7 +20,7 @@ using TaskMatrix = Eigen::Matrix<double, R, kNumArmJoints>;
 template <int R>
 using TaskVector = Eigen::Matrix<double, R, 1>;
 
-// The independent reference: the SVD formula of algorithms.md §3.2, q̇ = Σ fᵢ·vᵢ·uᵢᵀ·b, with
+// The independent reference: the SVD formula of damped_least_squares.h, q̇ = Σ fᵢ·vᵢ·uᵢᵀ·b, with
 // Eigen's Jacobi SVD (dynamic size, so it shares no code path with ours).
 template <int R>
 JointVector SvdFormula(const TaskMatrix<R>& A, const TaskVector<R>& b, const DampingSchedule& s,

@@ -18,7 +18,7 @@ namespace {
 using testing::OwnedQp;
 using testing::RandomSeikoQp;
 
-// SEIKO's point-contact QP (algorithms.md §1.5): 9 variables, 3 equalities, 36 inequalities
+// SEIKO's point-contact QP (core/ik/seiko_ik.h): 9 variables, 3 equalities, 36 inequalities
 constexpr int kSeikoN = testing::kSeikoQpN;
 constexpr int kSeikoEq = testing::kSeikoQpEq;
 constexpr int kSeikoIn = testing::kSeikoQpIn;

@@ -12,7 +12,8 @@ namespace {
 const Eigen::Matrix3d kI = Eigen::Matrix3d::Identity();
 
 TEST(FrameMappingTest, TouchPresetMapsDeviceAxesToRobotAxes) {
-  // device +X right -> robot -Y; +Y up -> +Z; +Z toward the user -> -X (hardware.md §6)
+  // device +X right -> robot -Y; +Y up -> +Z; +Z toward the user -> -X (operator behind the robot,
+  // facing its way)
   const Eigen::Matrix3d R = *RotationPreset("touch_to_robot");
   EXPECT_EQ(R * Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY());
   EXPECT_EQ(R * Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ());

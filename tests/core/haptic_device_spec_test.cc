@@ -10,11 +10,11 @@ namespace {
 TEST(HapticDeviceSpecTest, DefaultsAreTheTouchDataSheet) {
   const HapticDeviceSpec touch;
   EXPECT_TRUE(touch.Validate().empty());
-  EXPECT_EQ(touch.max_force_n, 3.3);               // hardware.md §5.1
-  EXPECT_EQ(touch.max_continuous_force_n, 0.88);   // hardware.md §5.1
-  EXPECT_EQ(touch.max_stiffness_n_per_m, 1000.0);  // weakest axis Z > 1.02 N/mm, hardware.md §5.1
-  EXPECT_EQ(touch.workspace_m, Eigen::Vector3d(0.160, 0.120, 0.070));  // hardware.md §5.1
-  EXPECT_EQ(touch.servo_rate_hz, 1000.0);                              // hardware.md §5.1
+  EXPECT_EQ(touch.max_force_n, 3.3);               // data sheet
+  EXPECT_EQ(touch.max_continuous_force_n, 0.88);   // data sheet
+  EXPECT_EQ(touch.max_stiffness_n_per_m, 1000.0);  // weakest axis Z > 1.02 N/mm, data sheet
+  EXPECT_EQ(touch.workspace_m, Eigen::Vector3d(0.160, 0.120, 0.070));  // data sheet
+  EXPECT_EQ(touch.servo_rate_hz, 1000.0);                              // OpenHaptics default
 }
 
 TEST(HapticDeviceSpecTest, ValidateNamesTheBadField) {

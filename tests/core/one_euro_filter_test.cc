@@ -1,5 +1,6 @@
-// The 1€ filter against the reference vectors of algorithms.md §2.4 and §2.5, its rejections
-// and its real-time contract.
+// The 1€ filter (Casiez, Roussel & Vogel, CHI 2012) against two test vectors computed with the
+// reference implementation (casiez/OneEuroFilter, python/OneEuroFilter/OneEuroFilter.py), its
+// rejections and its real-time contract.
 #include "core/filter/one_euro_filter.h"
 
 #include <gtest/gtest.h>
@@ -26,7 +27,8 @@ struct SineRow {
   double x_hat_raw;  // the raw-derivative variant (derivative against the previous raw sample)
 };
 
-// algorithms.md §2.4, test vector 1: noisy sine, 100 Hz, 50 samples (i in the comments)
+// test vector 1 (the reference OneEuroFilter.py's outputs): noisy sine, 100 Hz, 50 samples (i in
+// the comments)
 constexpr SineRow kSine[] = {
     {-0.004285714285714, -0.004285714285714, -0.004285714285714},  // 0
     {0.038553616220985, -0.001748940752341, -0.001748940752341},   // 1
@@ -81,11 +83,11 @@ constexpr SineRow kSine[] = {
 };
 constexpr int kSineCount = sizeof(kSine) / sizeof(kSine[0]);
 
-// algorithms.md §2.4 parameters: freq = 100 (no timestamps), mincutoff 1.0, beta 0.007, dcutoff 1.0
+// its parameters: freq = 100 (no timestamps), mincutoff 1.0, beta 0.007, dcutoff 1.0
 const OneEuroParams kSineParams{1.0, 0.007, 1.0};
 constexpr double kSineRateHz = 100.0;
 
-// algorithms.md §2.4 definition of the input, reproduced exactly
+// its input, defined here
 double SineInput(int i) {
   const double t = i / 100.0;
   const double noise = 0.02 * (double((37 * i + 11) % 29) / 14.0 - 1.0);
@@ -108,7 +110,7 @@ TEST(OneEuroFilterTest, SineMatchesThePaperColumn) {
 }
 
 TEST(OneEuroFilterTest, SineIntermediateValuesOfRowsZeroToThree) {
-  // algorithms.md §2.4 "intermediate values (paper variant)": (dx, dx̂, fc, α)
+  // the reference implementation's intermediate values (the paper's variant): (dx, dx̂, fc, α)
   const double expected[4][4] = {
       {0, 0, 1, 0.0591173974417489},
       {4.28393305066997, 0.253254972770301, 1.00177278480939, 0.0592159938861964},
@@ -169,7 +171,7 @@ TEST(OneEuroFilterTest, StepWithStrongBetaMatchesTheReference) {
   struct StepRow {
     double x, dx_hat, fc, x_hat;
   };
-  // algorithms.md §2.5, test vector 2: unit step at i = 3, 100 Hz, beta 0.5
+  // test vector 2 (the reference OneEuroFilter.py's outputs): unit step at i = 3, 100 Hz, beta 0.5
   constexpr StepRow kStep[] = {
       {0, 0.000000000000000, 1.000000000000000, 0.000000000000000},   // 0
       {0, 0.000000000000000, 1.000000000000000, 0.000000000000000},   // 1

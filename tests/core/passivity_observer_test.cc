@@ -23,7 +23,7 @@ PassivityObserverParams WithAlphaMax(double alpha_max_ns_per_m) {
 TEST(PassivityObserverTest, DefaultsAndValidate) {
   const PassivityObserverParams params;
   EXPECT_TRUE(params.Validate().empty());
-  EXPECT_EQ(params.max_force_n, 3.3);  // Touch peak force, hardware.md §5.1
+  EXPECT_EQ(params.max_force_n, 3.3);  // Touch peak force (data sheet)
   const auto error_of = [](auto change) {
     PassivityObserverParams p;
     change(p);
@@ -41,7 +41,8 @@ TEST(PassivityObserverTest, DefaultsAndValidate) {
 }
 
 TEST(PassivityObserverTest, FollowsTheObserverAndControllerEquations) {
-  // algorithms.md §4.4 by hand, ΔT = 1 ms, α_max high enough not to bind
+  // Hannaford & Ryu's observer and controller (passivity_observer.h) by hand, ΔT = 1 ms, α_max high
+  // enough not to bind
   PassivityObserver observer(WithAlphaMax(100.0));
   Eigen::Vector3d f_D(0.5, 0, 0);
   const Eigen::Vector3d v_D(0.1, 0, 0);

@@ -50,7 +50,7 @@ double SigmaMin(const Eigen::MatrixXd& A) {
   return Eigen::JacobiSVD<Eigen::MatrixXd>(A).singularValues().minCoeff();
 }
 
-// λ² of the schedule (algorithms.md §3.2) for the defaults λ_max = 0.02, ε = 0.05
+// λ² of the schedule (damped_least_squares.h) for the defaults λ_max = 0.02, ε = 0.05
 double LambdaSquared(double sigma_min) {
   return sigma_min < 0.05 ? (1 - std::pow(sigma_min / 0.05, 2)) * 0.02 * 0.02 : 0.0;
 }

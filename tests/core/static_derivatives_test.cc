@@ -155,14 +155,14 @@ TEST(StaticDerivativesTest, ContactForceJacobianMatchesCentralDifferences) {
     const Matrix6d K = ContactForceJacobian(chain, q, p_EP, F_B);
     const Matrix6d numeric = CentralDifference(tau, q);
     ASSERT_LT((K - numeric).cwiseAbs().maxCoeff(), 1e-7) << "configuration " << n;
-    // §1.6: the Hessian of F·p(q)
+    // K_F is the Hessian of F·p(q) (static_derivatives.h)
     ASSERT_LT((numeric - numeric.transpose()).cwiseAbs().maxCoeff(), 2e-7);
     ASSERT_EQ(K, K.transpose());
   }
 }
 
 TEST(StaticDerivativesTest, EquilibriumLinearisationMatchesCentralDifferences) {
-  // §1.9: A_q = G − K_F against differences of τ0(q) = g(q) − J_pᵀR_cλ at a fixed λ
+  // A_q = G − K_F (seiko_ik.h) against differences of τ0(q) = g(q) − J_pᵀR_cλ at a fixed λ
   const SerialChain chain = MassiveChain();
   const Eigen::Matrix3d R_c =
       Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix();

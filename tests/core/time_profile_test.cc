@@ -29,12 +29,12 @@ Sample At(const TimeProfile& profile, double t_s) {
   return s;
 }
 
-// the defaults of Interbotix set_trajectory_time, 2.0 s / 0.3 s (hardware.md §4.1)
+// the defaults of Interbotix's set_trajectory_time (interbotix_xs_modules arm.py), 2.0 s / 0.3 s
 TimeProfile InterbotixDefaultProfile() { return TimeProfile(TimeProfileParams{2.0, 0.3}); }
 
 TEST(TimeProfileTest, IsolatedMoveFollowsTheDatasheetTrapezoid) {
-  // hardware.md §4.1: Δθ = 1 rad with 2.0 s / 0.3 s → peak 1/(2.0 − 0.3) = 0.588 rad/s,
-  // acceleration 1/(0.3·1.7) = 1.96 rad/s²
+  // ROBOTIS e-Manual, Profile Velocity (112), time-based: Δθ = 1 rad with 2.0 s / 0.3 s → peak
+  // 1/(2.0 − 0.3) = 0.588 rad/s, acceleration 1/(0.3·1.7) = 1.96 rad/s²
   const double peak = 1.0 / 1.7;           // 0.588235294117647…
   const double accel = 1.0 / (0.3 * 1.7);  // 1.960784313725490…
   EXPECT_NEAR(peak, 0.5882352941176471, 1e-15);
@@ -125,7 +125,7 @@ TEST(TimeProfileTest, AllJointsStartAndArriveTogether) {
 }
 
 TEST(TimeProfileTest, MovingTimeZeroStepsToTheGoal) {
-  // hardware.md §4.1: Profile Velocity 0 → no profile
+  // ROBOTIS e-Manual, Profile Velocity (112): Profile Velocity 0 → no profile
   TimeProfile profile(TimeProfileParams{0.0, 0.3});
   EXPECT_EQ(profile.accel_time_s(), 0.0);
   profile.Reset(1.0, JointVector::Zero());
@@ -136,7 +136,8 @@ TEST(TimeProfileTest, MovingTimeZeroStepsToTheGoal) {
 }
 
 TEST(TimeProfileTest, AccelTimeZeroIsARectangularVelocityProfile) {
-  // hardware.md §4.1: Profile Acceleration 0 → rectangle: speed Δθ/t3 throughout
+  // ROBOTIS e-Manual, Profile Acceleration (108): Profile Acceleration 0 → rectangle: speed Δθ/t3
+  // throughout
   TimeProfile profile(TimeProfileParams{2.0, 0.0});
   profile.Reset(0.0, JointVector::Zero());
   profile.SetGoal(0.0, Joint0(1.0));
@@ -149,7 +150,8 @@ TEST(TimeProfileTest, AccelTimeZeroIsARectangularVelocityProfile) {
 }
 
 TEST(TimeProfileTest, AccelTimeAboveHalfTheMoveIsClampedToATriangle) {
-  // hardware.md §4.1: t1 is clamped to ≤ 50 % of t3; clamping is not a configuration error
+  // ROBOTIS e-Manual, Profile Acceleration (108): t1 is clamped to ≤ 50 % of t3; clamping is not a
+  // configuration error
   const TimeProfileParams params{2.0, 1.5};
   EXPECT_EQ(params.Validate(), "");
   TimeProfile profile(params);

@@ -37,10 +37,10 @@ TEST(VirtualCouplingTest, DefaultsAreTheDocumentedValues) {
   EXPECT_EQ(params.stiffness_n_per_m, 200.0);
   EXPECT_EQ(params.deadband_m, 0.004);
   EXPECT_EQ(params.damping_ns_per_m, 2.0);
-  EXPECT_EQ(params.max_force_n, 3.3);  // Touch peak force, hardware.md §5.1
+  EXPECT_EQ(params.max_force_n, 3.3);  // Touch peak force (data sheet)
   EXPECT_EQ(params.force_scale, 1.0);
   EXPECT_EQ(params.ramp_time_s, 0.5);
-  // touch_to_robot, hardware.md §6: R = [[0,0,-1],[-1,0,0],[0,1,0]]
+  // touch_to_robot (core/mapping/frame_mapping.h): R = [[0,0,-1],[-1,0,0],[0,1,0]]
   Eigen::Matrix3d touch_to_robot;
   touch_to_robot << 0, 0, -1, -1, 0, 0, 0, 1, 0;
   EXPECT_EQ(params.R_BD, touch_to_robot);
@@ -123,7 +123,7 @@ TEST(VirtualCouplingTest, ZeroForceInsideTheDeadband) {
 
 TEST(VirtualCouplingTest, SpringIsRotatedIntoTheDeviceFrame) {
   // |e| = 0.014, δ = 0.004 → K·(|e| − δ) = 200·0.01 = 2 N along e in B, then f_D = R_BDᵀ·F_B with
-  // R_BDᵀ = [[0,-1,0],[0,0,1],[-1,0,0]] (hardware.md §6): robot X is −Z_D, Y is −X_D, Z is +Y_D
+  // R_BDᵀ = [[0,-1,0],[0,0,1],[-1,0,0]] (touch_to_robot): robot X is −Z_D, Y is −X_D, Z is +Y_D
   VirtualCoupling coupling(SpringOnly());
   CouplingOutput out;
   struct Case {

@@ -72,5 +72,5 @@ endfunction()
 
 # the UDP stylus datagrams, both directions (app/hardware/udp_stylus_datagram.h)
 teleop_add_fuzz_target(udp_stylus_datagram app/hardware/udp_stylus_datagram.cc)
-# the Dynamixel Protocol 2.0 decoders; seeds are worked examples of hardware.md §3.3
+# the Dynamixel Protocol 2.0 decoders; seeds: packets of tests/app/dynamixel_protocol_test.cc
 teleop_add_fuzz_target(dynamixel_protocol app/hardware/dynamixel_protocol.cc)

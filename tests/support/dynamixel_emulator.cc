@@ -23,7 +23,8 @@ constexpr std::uint8_t kDataLimitError = 0x06;
 constexpr std::uint8_t kDataLengthError = 0x05;
 constexpr std::uint8_t kInstructionError = 0x02;
 
-// hardware.md §3.1: ID, model number, Drive Mode (yaml), Secondary ID, position limits [tick]
+// Interbotix's vx300s.yaml and servos_vx300s.csv: ID, model number, Drive Mode (yaml), Secondary
+// ID, position limits [tick]
 struct ServoRow {
   std::uint8_t id;
   std::uint16_t model;

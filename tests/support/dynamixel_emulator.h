@@ -4,10 +4,11 @@
 /// master side. Requests are split and decoded with DxlPacketStream / DecodeInstruction and
 /// answered with EncodeStatus; replies go out in request order, one status packet per servo.
 ///
-/// The servos (hardware.md §3.1, typed in here independently of the backend's table): IDs, model
-/// numbers, Drive Modes (reverse on 2, 4, 7, velocity-based as after a factory setup), Secondary
-/// IDs (3 → 2, 5 → 4) and position limits. Each has a control-table byte array, addresses 0..146,
-/// with the XM defaults of hardware.md §3.2 and the real servo's rules:
+/// The servos (Interbotix's vx300s.yaml and servos_vx300s.csv, typed in here independently of the
+/// backend's table): IDs, model numbers, Drive Modes (reverse on 2, 4, 7, velocity-based as after a
+/// factory setup), Secondary IDs (3 → 2, 5 → 4) and position limits. Each has a control-table byte
+/// array, addresses 0..146, with the XM defaults of the ROBOTIS e-Manual (XM540-W270, Control
+/// Table) and the real servo's rules:
 ///   - read-only items (0..6, 70, 120..146) and addresses past 146 refuse writes: Access Error;
 ///   - EEPROM items (below 64) are writable only with torque off: Access Error;
 ///   - a Goal Position outside Min/Max Position Limit: Data Limit Error, nothing written;
@@ -17,15 +18,15 @@
 ///
 /// Motion, on the emulator's own clock (a steady clock, or a manual one the test advances): with
 /// torque on, each Goal Position write plans from the present position and velocity to the goal.
-/// Time-based (Drive Mode bit 2, hardware.md §4.1): total time t3 = Profile Velocity [ms],
-/// acceleration time t1 = min(Profile Acceleration, t3/2); velocity ramps to the cruise
-/// velocity v_c = (D − v0·t1/2)/(t3 − t1) over t1, cruises, ramps to zero over the last t1;
-/// t3 = 0 steps, t1 = 0 moves at constant D/t3. Velocity-based (bit 2 clear), simplified: constant
-/// speed Profile Velocity × 0.229 rpm, 0 = step. With torque off the horn stays where it is; at
-/// torque on it plans to the Goal Position register from rest (so a stale goal shows as a jump).
-/// Reverse mode (bit 0) reports position mirrored about tick 2048 (4096 − horn) and negates
-/// velocity and current; the horn's own angle is PhysicalTicks(). Present Current is what the
-/// test sets: there is no load model.
+/// Time-based (Drive Mode bit 2; ROBOTIS e-Manual, Control Table: Profile Velocity (112)): total
+/// time t3 = Profile Velocity [ms], acceleration time t1 = min(Profile Acceleration, t3/2);
+/// velocity ramps to the cruise velocity v_c = (D − v0·t1/2)/(t3 − t1) over t1, cruises, ramps to
+/// zero over the last t1; t3 = 0 steps, t1 = 0 moves at constant D/t3. Velocity-based (bit 2
+/// clear), simplified: constant speed Profile Velocity × 0.229 rpm, 0 = step. With torque off the
+/// horn stays where it is; at torque on it plans to the Goal Position register from rest (so a
+/// stale goal shows as a jump). Reverse mode (bit 0) reports position mirrored about tick 2048
+/// (4096 − horn) and negates velocity and current; the horn's own angle is PhysicalTicks(). Present
+/// Current is what the test sets: there is no load model.
 ///
 /// Faults: corrupt the CRC of the next N replies, drop them, address them to the wrong ID or
 /// shorten them; give a servo's replies an error byte (the request then is not executed), a

@@ -9,7 +9,7 @@
 
 namespace teleop::testing {
 
-/// SEIKO's point-contact QP sizes (algorithms.md §1.5): 9 variables, 3 equalities,
+/// SEIKO's point-contact QP sizes (core/ik/seiko_ik.h): 9 variables, 3 equalities,
 /// 36 inequalities.
 inline constexpr int kSeikoQpN = 9;
 inline constexpr int kSeikoQpEq = 3;

@@ -2,9 +2,9 @@
  * tests/support/openhaptics_emulator (OpenHaptics itself is not in Debian). Same include path and
  * names as the real header; only the calls, types and enums the Touch backend uses.
  *
- * Values marked "hardware.md" are the ones the fact sheet gives (§5.2); every other value is the
- * emulator's own choice. The backend uses names only, never values, so it compiles unchanged
- * against the real header. */
+ * Values marked "OpenHaptics" are those of the OpenHaptics 3.4 headers (HD/hdDefines.h,
+ * HD/hdScheduler.h); every other value is the emulator's own choice. The backend uses names only,
+ * never values, so it compiles unchanged against the real header. */
 #ifndef TELEOP_OPENHAPTICS_EMULATOR_HD_HD_H_
 #define TELEOP_OPENHAPTICS_EMULATOR_HD_HD_H_
 
@@ -37,13 +37,13 @@ typedef struct {
 #define HD_DEVICE_ERROR(X) (((X).errorCode) != HD_SUCCESS)
 
 /* devices */
-#define HD_DEFAULT_DEVICE ((HDstring)0) /* hardware.md: NULL */
+#define HD_DEFAULT_DEVICE ((HDstring)0) /* OpenHaptics: NULL */
 #define HD_INVALID_HANDLE 0xFFFFFFFFu   /* the emulator's */
 
 /* scheduler */
-#define HD_CALLBACK_DONE 0              /* hardware.md */
-#define HD_CALLBACK_CONTINUE 1          /* hardware.md */
-#define HD_MAX_SCHEDULER_PRIORITY 65535 /* hardware.md: 0xffff */
+#define HD_CALLBACK_DONE 0              /* OpenHaptics */
+#define HD_CALLBACK_CONTINUE 1          /* OpenHaptics */
+#define HD_MAX_SCHEDULER_PRIORITY 65535 /* OpenHaptics: 0xffff */
 
 /* hdGetDoublev / hdGetIntegerv / hdSetDoublev parameters (the emulator's values) */
 #define HD_CURRENT_BUTTONS 0x2000              /* HDint bit mask */
@@ -61,11 +61,11 @@ typedef struct {
 /* hdEnable capabilities (the emulator's value) */
 #define HD_FORCE_OUTPUT 0x4000
 
-/* buttons (hardware.md) */
+/* buttons (OpenHaptics) */
 #define HD_DEVICE_BUTTON_1 (1 << 0)
 #define HD_DEVICE_BUTTON_2 (1 << 1)
 
-/* calibration (hardware.md) */
+/* calibration (OpenHaptics) */
 #define HD_CALIBRATION_OK 0x5000
 #define HD_CALIBRATION_NEEDS_UPDATE 0x5001
 #define HD_CALIBRATION_NEEDS_MANUAL_INPUT 0x5002
