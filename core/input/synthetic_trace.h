@@ -24,7 +24,7 @@ bool ParseTraceKind(const std::string& name, TraceKind* kind);
 const char* ToString(TraceKind kind);
 
 struct TremorParams {
-  double amplitude_m{0.0};  ///< peak of each tremor component (0 = off)
+  double amplitude_m{0.0};  ///< per axis: three sines of amplitude_m / 3 each [m] (0 = off)
   double min_hz{8.0};
   double max_hz{12.0};
   double noise_m{0.0};  ///< standard deviation of white sensor noise per sample (0 = off)
