@@ -38,34 +38,6 @@ bool NonNegative(double x) { return std::isfinite(x) && x >= 0.0; }
 
 }  // namespace
 
-bool ParseTraceKind(const std::string& name, TraceKind* kind) {
-  if (name == "hold")
-    *kind = TraceKind::kHold;
-  else if (name == "line")
-    *kind = TraceKind::kLine;
-  else if (name == "circle")
-    *kind = TraceKind::kCircle;
-  else if (name == "approach_and_press")
-    *kind = TraceKind::kApproachAndPress;
-  else
-    return false;
-  return true;
-}
-
-const char* ToString(TraceKind kind) {
-  switch (kind) {
-    case TraceKind::kHold:
-      return "hold";
-    case TraceKind::kLine:
-      return "line";
-    case TraceKind::kCircle:
-      return "circle";
-    case TraceKind::kApproachAndPress:
-      return "approach_and_press";
-  }
-  return "unknown";
-}
-
 std::string TremorParams::Validate() const {
   if (!NonNegative(amplitude_m) || amplitude_m > 0.01) return "amplitude_m must be in [0, 0.01] m";
   if (!Positive(min_hz) || !Positive(max_hz) || min_hz > max_hz) {

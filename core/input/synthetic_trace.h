@@ -17,11 +17,8 @@
 
 namespace teleop {
 
+/// The scenario names them hold, line, circle, approach_and_press (app/scenario/scenario_loader.cc).
 enum class TraceKind { kHold, kLine, kCircle, kApproachAndPress };
-
-/// "hold", "line", "circle", "approach_and_press"; false if unknown.
-bool ParseTraceKind(const std::string& name, TraceKind* kind);
-const char* ToString(TraceKind kind);
 
 struct TremorParams {
   double amplitude_m{0.0};  ///< peak of each tremor component (0 = off)

@@ -93,10 +93,6 @@ TEST(SyntheticTraceTest, ValidateRejectsBadParameters) {
   p = SyntheticTraceParams{};
   p.start_m.x() = NAN;
   EXPECT_THROW(SyntheticTrace{p}, std::invalid_argument);
-  TraceKind kind;
-  EXPECT_TRUE(ParseTraceKind("approach_and_press", &kind));
-  EXPECT_EQ(kind, TraceKind::kApproachAndPress);
-  EXPECT_FALSE(ParseTraceKind("zigzag", &kind));
 }
 
 }  // namespace
