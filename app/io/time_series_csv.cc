@@ -70,24 +70,37 @@ std::string AddRow(std::string_view line, int line_number, TimeSeriesCsv* table)
            std::to_string(fields.size());
   }
   const std::size_t row = table->line_numbers.size();
+  std::vector<double> values(n);
   for (std::size_t c = 0; c < n; ++c) {
-    double value = 0.0;
-    if (!ParseFinite(fields[c], &value)) {
+    if (!ParseFinite(fields[c], &values[c])) {
       return "column '" + table->names[c] + "': expected a finite number, found '" +
              std::string(fields[c]) + "'";
     }
     if (static_cast<int>(c) == table->t_column && row > 0) {
       const double previous = table->values[(row - 1) * n + c];
-      if (!(value > previous)) {
+      if (!(values[c] > previous)) {
         return "column 't': expected a time after the previous row's " + table->t_fields.back() +
                " s (strictly increasing), found '" + std::string(fields[c]) + "'";
       }
     }
-    table->values.push_back(value);
   }
+  table->values.insert(table->values.end(), values.begin(), values.end());
   table->line_numbers.push_back(line_number);
   table->t_fields.emplace_back(fields[table->t_column]);
   return {};
+}
+
+// one line per bad row, at most kMaxListed of them
+std::string JoinBadRows(const std::string& path, const std::vector<std::string>& rows) {
+  constexpr std::size_t kMaxListed = 50;
+  std::string text;
+  for (std::size_t i = 0; i < rows.size() && i < kMaxListed; ++i) {
+    text += (i ? "\n" : "") + rows[i];
+  }
+  if (rows.size() > kMaxListed) {
+    text += "\n" + path + ": and " + std::to_string(rows.size() - kMaxListed) + " more bad rows";
+  }
+  return text;
 }
 
 }  // namespace
@@ -119,6 +132,7 @@ std::string ReadTimeSeriesCsv(const std::string& path, TimeSeriesCsv* table) {
   int line_number = 0;
   int first_blank_line = 0;  // a blank line is only fine if nothing but blank lines follows it
   bool have_header = false;
+  std::vector<std::string> bad_rows;  // every bad row, each with its line
   while (std::getline(file, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -127,10 +141,11 @@ std::string ReadTimeSeriesCsv(const std::string& path, TimeSeriesCsv* table) {
       continue;
     }
     if (first_blank_line != 0) {
-      return at(first_blank_line) +
-             (have_header ? "empty line; expected a row of " + std::to_string(table->names.size()) +
-                                " fields (" + ColumnList(table->names) + ")"
-                          : std::string("empty line; expected the header row"));
+      if (!have_header) return at(first_blank_line) + "empty line; expected the header row";
+      bad_rows.push_back(at(first_blank_line) + "empty line; expected a row of " +
+                         std::to_string(table->names.size()) + " fields (" +
+                         ColumnList(table->names) + ")");
+      first_blank_line = 0;
     }
     if (!have_header) {
       table->header_line = line;
@@ -139,9 +154,10 @@ std::string ReadTimeSeriesCsv(const std::string& path, TimeSeriesCsv* table) {
       continue;
     }
     if (const std::string error = AddRow(line, line_number, table); !error.empty()) {
-      return at(line_number) + error;
+      bad_rows.push_back(at(line_number) + error);
     }
   }
+  if (!bad_rows.empty()) return JoinBadRows(path, bad_rows);
   if (file.bad()) return path + ": read error; expected a readable CSV file";
   if (!have_header) {
     return at(1) + "the file is empty; expected a header row with a time column 't' [s]";

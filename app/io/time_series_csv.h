@@ -24,7 +24,8 @@ struct TimeSeriesCsv {
 };
 
 /// Reads and checks the whole file. Returns "" on success, else "PATH:LINE: what is wrong and
-/// what was expected" (or "PATH: ..." when no line applies).
+/// what was expected" (or "PATH: ..." when no line applies): for bad rows one such line per row
+/// (the first 50, then "PATH: and N more bad rows"), separated by '\n'.
 std::string ReadTimeSeriesCsv(const std::string& path, TimeSeriesCsv* table);
 
 /// A comma-separated list of the names, for messages.

@@ -38,6 +38,10 @@ RecordedTrace::RecordedTrace(const std::string& path, const TouchKinematicsParam
 
   const TouchKinematics kinematics(touch);
   samples_.reserve(table.rows());
+  std::string bad_rows;  // every bad row, one line each
+  const auto bad_row = [&bad_rows](const std::string& text) {
+    bad_rows += (bad_rows.empty() ? "" : "\n") + text;
+  };
   for (std::size_t r = 0; r < table.rows(); ++r) {
     const std::string at = path + ":" + std::to_string(table.line_numbers[r]) + ": ";
     StylusSample s;
@@ -51,23 +55,28 @@ RecordedTrace::RecordedTrace(const std::string& path, const TouchKinematicsParam
     if (has_orientation) {
       Eigen::Quaterniond q(table.at(r, qw), table.at(r, qx), table.at(r, qy), table.at(r, qz));
       if (std::abs(q.norm() - 1.0) > kQuaternionTolerance) {
-        throw TraceError(at + "columns qw, qx, qy, qz: expected a unit quaternion, norm is " +
-                         std::to_string(q.norm()));
+        bad_row(at + "columns qw, qx, qy, qz: expected a unit quaternion, norm is " +
+                std::to_string(q.norm()));
+        continue;
       }
       s.R_DS = q.normalized().toRotationMatrix();
     }
+    bool flags_ok = true;
     for (const auto& [index, name, flag] :
          {std::tuple{clutch, "clutch", &s.clutch}, std::tuple{button2, "button2", &s.button2}}) {
       if (index < 0) continue;
       const double v = table.at(r, index);
       if (v != 0.0 && v != 1.0) {
-        throw TraceError(at + "column '" + name + "': expected 0 or 1, found " + std::to_string(v));
+        bad_row(at + "column '" + name + "': expected 0 or 1, found " + std::to_string(v));
+        flags_ok = false;
       }
       *flag = v == 1.0;
     }
+    if (!flags_ok) continue;
     s.valid = true;
     samples_.push_back(s);
   }
+  if (!bad_rows.empty()) throw TraceError(bad_rows);
 }
 
 bool RecordedTrace::Read(double t_s, StylusSample* out) noexcept {

@@ -23,7 +23,8 @@ namespace teleop::app {
 
 class RecordedTrace final : public StylusSource {
  public:
-  /// Loads and checks the whole file. Throws TraceError naming the file, the line and the column.
+  /// Loads and checks the whole file. Throws TraceError naming the file, the line and the column
+  /// of every bad row (one line each, ReadTimeSeriesCsv's limit on their number).
   explicit RecordedTrace(const std::string& path, const TouchKinematicsParams& touch = {});
 
   bool Read(double t_s, StylusSample* out) noexcept override;
@@ -38,7 +39,7 @@ class RecordedTrace final : public StylusSource {
   std::size_t cursor_{0};
 };
 
-/// A recording that cannot be used; what() is "PATH:LINE: what is wrong".
+/// A recording that cannot be used; what() is "PATH:LINE: what is wrong", one line per bad row.
 class TraceError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
