@@ -28,6 +28,7 @@ add_library(teleop_app STATIC
   report/udp_telemetry.cc
   run/run_metrics.cc
   run/run_rig.cc
+  run/scenario_inputs_check.cc
   run/scenario_runner.cc
   run/seiko_metrics.cc
   run/tick_log.cc

@@ -7,6 +7,7 @@
 #include "app/render/osmesa_context.h"
 #include "app/report/atomic_file.h"
 #include "app/run/run_rig.h"
+#include "app/run/scenario_inputs_check.h"
 #include "app/run/scenario_runner.h"
 #include "app/scenario/scenario_loader.h"
 #include "app/sim/mujoco_handles.h"
@@ -75,6 +76,7 @@ CLI::App* AddValidateCommand(CLI::App* root, RunCommandOptions* options) {
 int RunValidate(const RunCommandOptions& options, std::ostream& out, std::ostream& err) {
   try {
     const Scenario scenario = LoadScenario(options.scenario_path, Overrides(options));
+    CheckScenarioInputs(scenario);  // the MJCF, the URDF, the trace, each variant: what run reads
     out << options.scenario_path << ": ok (" << scenario.name << ", " << Format(scenario.duration_s)
         << " s)\n";
     return kExitOk;

@@ -3,11 +3,13 @@
 /// core stage consumes them). Loaded from YAML by LoadScenario (scenario_loader.h); every field
 /// has a default, so a scenario file only says what differs.
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "app/hardware/touch_device.h"
 #include "app/hardware/udp_stylus.h"
+#include "app/scenario/key_origin.h"
 #include "core/command/time_profile.h"
 #include "core/filter/one_euro_filter.h"
 #include "core/haptics/passivity_observer.h"
@@ -148,16 +150,22 @@ struct Expectation {
   double max{1e300};
 };
 
+struct Scenario;
+
 /// A re-run of the scenario with some values changed, reported next to the main run.
 struct Variant {
   std::string name;
   std::vector<std::string> set;  ///< "dotted.key=value" overrides
+  /// The main scenario with `set` applied on top of its --set overrides, loaded and checked like
+  /// the main one (its own variants and expectations empty). Null only if built by hand.
+  std::shared_ptr<const Scenario> scenario;
 };
 
 struct Scenario {
   std::string name;
   std::string source_path;             ///< the file it was loaded from
   std::vector<std::string> overrides;  ///< the --set assignments applied on top
+  KeyOrigins origins;                  ///< where each key's value was set (for messages)
   double duration_s{8.0};
   unsigned seed{7};
   RatesConfig rates;

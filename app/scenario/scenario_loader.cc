@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "app/hardware/serial_port.h"
@@ -11,6 +13,13 @@
 
 namespace teleop::app {
 namespace {
+
+// a number for a message: six significant digits
+std::string FormatNumber(double x) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g", x);
+  return text;
+}
 
 // ---- the YAML names of every enumerated key ----
 
@@ -264,84 +273,116 @@ void VisitFields(V& v, Scenario* s) {
 
 // ---- checks across fields, after reading ----
 
-void Check(const std::string& file, const std::string& section, const std::string& error) {
-  if (!error.empty()) throw ScenarioError(file + ": " + section + ": " + error);
+// The start of a message about `key`: where its value was set, else where its nearest enclosing
+// section was, else the scenario file (the key has its default).
+std::string PrefixOf(const Scenario& s, const std::string& key) {
+  for (std::string k = key;;) {
+    if (const auto it = s.origins.find(k); it != s.origins.end()) return it->second.prefix;
+    const std::size_t dot = k.rfind('.');
+    if (dot == std::string::npos) return s.source_path + ": ";
+    k.resize(dot);
+  }
 }
 
-void CheckScenario(const std::string& file, Scenario* s) {
+[[noreturn]] void Fail(const Scenario& s, const std::string& key, const std::string& message) {
+  throw KeyError(s, key, message);
+}
+
+bool Overridden(const Scenario& s, const std::string& key) {
+  const auto it = s.origins.find(key);
+  return it != s.origins.end() && it->second.overridden;
+}
+
+// A config's Validate() message about `section`: "port: expected ..." names the field, "scale must
+// be ..." starts with it; either way the message points at that field's line when it has one.
+void Check(const Scenario& s, const std::string& section, const std::string& error) {
+  if (error.empty()) return;
+  const std::size_t end = error.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_");
+  const std::string field = error.substr(0, end);
+  if (!field.empty() && end != std::string::npos && error.compare(end, 2, ": ") == 0) {
+    Fail(s, section + "." + field, error.substr(end + 2));
+  }
+  const std::string key = section + "." + field;
+  const bool has_field = !field.empty() && s.origins.count(key) > 0;
+  throw ScenarioError((has_field ? PrefixOf(s, key) : PrefixOf(s, section)) + section + ": " +
+                      error);
+}
+
+void CheckScenario(Scenario* s) {
   const RatesConfig& r = s->rates;
   const double ratio = 1.0 / (r.haptic_hz * r.physics_dt_s);
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || std::round(ratio) < 1) {
-    throw ScenarioError(file +
-                        ": rates: the haptic period 1/haptic_hz must be a whole multiple "
-                        "of physics_dt_s");
+    // name the key the user changed last: an override, else the one the file sets
+    const bool haptic = Overridden(*s, "rates.haptic_hz") ||
+                        (!Overridden(*s, "rates.physics_dt_s") &&
+                         s->origins.count("rates.haptic_hz") > 0 &&
+                         s->origins.count("rates.physics_dt_s") == 0);
+    Fail(*s, haptic ? "rates.haptic_hz" : "rates.physics_dt_s",
+         "the haptic period 1/haptic_hz (" + FormatNumber(1.0 / r.haptic_hz) +
+             " s) must be a whole multiple of physics_dt_s (" + FormatNumber(r.physics_dt_s) +
+             " s)");
   }
   if (r.command_hz > r.haptic_hz) {
-    throw ScenarioError(file + ": rates.command_hz: expected at most haptic_hz (" +
-                        std::to_string(r.haptic_hz) + ")");
+    Fail(*s, "rates.command_hz", "expected at most haptic_hz (" + FormatNumber(r.haptic_hz) + ")");
   }
-  if (s->name.empty()) {
-    s->name = std::filesystem::path(file).stem().string();
-  }
+  if (s->name.empty()) s->name = std::filesystem::path(s->source_path).stem().string();
   if (s->name.find_first_of("/\\ ") != std::string::npos || s->name == "." || s->name == "..") {
-    throw ScenarioError(file + ": name: expected a plain name (no spaces or slashes), got '" +
-                        s->name + "'");
+    const bool from_file = s->origins.count("name") == 0;
+    Fail(*s, "name",
+         "expected a plain name (no spaces or slashes), got '" + s->name + "'" +
+             (from_file ? " (from the file name; set name: to choose one)" : ""));
   }
   // files: defaults from the source tree, the rest relative to the scenario
   if (s->robot.model.empty()) s->robot.model = DefaultSceneModelPath();
   if (s->robot.urdf.empty()) s->robot.urdf = DefaultUrdfPath();
   if (s->robot.backend == RobotBackendKind::kHardware && s->robot.port.empty()) {
-    throw ScenarioError(file + ": robot.port: expected the serial device of the Dynamixel bus");
+    Fail(*s, "robot.port", "expected the serial device of the Dynamixel bus");
   }
   if (s->robot.backend == RobotBackendKind::kHardware && s->render.enabled) {
-    throw ScenarioError(file +
-                        ": render.enabled: rendering needs the simulation, and robot.backend is "
-                        "hardware");
+    Fail(*s, "render.enabled", "rendering needs the simulation, and robot.backend is hardware");
   }
   if (!SerialPort::IsSupportedBaud(s->robot.baud)) {
-    throw ScenarioError(file + ": robot.baud: expected one of " + SerialPort::SupportedBauds() +
-                        ", got " + std::to_string(s->robot.baud));
+    Fail(*s, "robot.baud",
+         std::string("expected one of ") + SerialPort::SupportedBauds() + ", got " +
+             std::to_string(s->robot.baud));
   }
-  if (s->master.source == MasterSource::kRecorded) {
-    if (s->master.recorded_file.empty()) {
-      throw ScenarioError(file +
-                          ": master.recorded.file: expected the trace file for source: "
-                          "recorded");
-    }
+  if (s->master.source == MasterSource::kRecorded && s->master.recorded_file.empty()) {
+    Fail(*s, "master.recorded.file", "expected the trace file for source: recorded");
   }
   if (s->mapping.rotation != MappingRotation::kMatrix) {
     s->mapping.params.R_BD = *RotationPreset(EnumName(s->mapping.rotation, kRotationNames));
   }
-  Check(file, "mapping", s->mapping.params.Validate());
-  Check(file, "filter", s->filter.params.Validate());
-  Check(file, "master.synthetic", s->master.synthetic.Validate());
-  Check(file, "master.operator", s->master.operator_hand.Validate());
-  Check(file, "master.udp", s->master.udp.Validate());
-  Check(file, "command", s->command.profile.Validate());
+  Check(*s, "mapping", s->mapping.params.Validate());
+  Check(*s, "filter", s->filter.params.Validate());
+  Check(*s, "master.synthetic", s->master.synthetic.Validate());
+  Check(*s, "master.operator", s->master.operator_hand.Validate());
+  Check(*s, "master.udp", s->master.udp.Validate());
+  Check(*s, "command", s->command.profile.Validate());
   if (s->ik.solver == IkSolverKind::kSeiko) {
     SeikoParams seiko = s->ik.seiko;  // the runner gives SEIKO the haptic period
     seiko.dt_s = 1.0 / r.haptic_hz;
-    Check(file, "ik.seiko", seiko.Validate());
-    Check(file, "ik.seiko", s->ik.seiko_contact.Validate());
+    Check(*s, "ik.seiko", seiko.Validate());
+    Check(*s, "ik.seiko", s->ik.seiko_contact.Validate());
   }
   // the coupling renders through the mapping's rotation and force scale
   s->haptics.coupling.R_BD = s->mapping.params.R_BD;
   s->haptics.coupling.force_scale = s->mapping.params.force_scale;
-  Check(file, "haptics", s->haptics.coupling.Validate());
+  Check(*s, "haptics", s->haptics.coupling.Validate());
   s->haptics.passivity.max_force_n = s->haptics.coupling.max_force_n;
-  Check(file, "haptics.passivity", s->haptics.passivity.Validate());
+  Check(*s, "haptics.passivity", s->haptics.passivity.Validate());
   if (s->render.width % 2 != 0 || s->render.height % 2 != 0) {
-    throw ScenarioError(file + ": render: width and height must be even (the video is yuv420p)");
+    Fail(*s, s->render.width % 2 != 0 ? "render.width" : "render.height",
+         "expected an even number (the video is yuv420p)");
   }
   if (s->duration_s * r.haptic_hz > 1e8) {
-    throw ScenarioError(file + ": duration_s: too many ticks (duration_s × haptic_hz > 1e8)");
+    Fail(*s, "duration_s", "too many ticks (duration_s × haptic_hz > 1e8)");
   }
 }
 
 // expect: {metric: {min: x, max: y}, ...}. A metric's dotted name may also be written as nested
 // groups ({feedback: {max_force_n: {max: 3.3}}}), which is what --set expect.a.b.max=… makes.
 void ReadExpectationEntries(const YAML::Node& node, const std::string& prefix,
-                            const std::string& file, const std::vector<std::string>& overridden,
+                            const std::string& file, const std::vector<Override>& overridden,
                             Scenario* s) {
   YamlReader outer(node, file, prefix, overridden);  // checks it is a map
   for (const auto& item : node) {
@@ -371,14 +412,16 @@ void ReadExpectationEntries(const YAML::Node& node, const std::string& prefix,
 }
 
 void ReadExpectations(const YAML::Node& root, const std::string& file,
-                      const std::vector<std::string>& overridden, Scenario* s) {
+                      const std::vector<Override>& overridden, Scenario* s) {
   const YAML::Node& map = root;
   if (!map.IsMap() || !map["expect"]) return;
   ReadExpectationEntries(map["expect"], "expect", file, overridden, s);
 }
 
-// variants: [{name: n, set: ["key=value", ...]}, ...]
-void ReadVariants(const YAML::Node& root, const std::string& file, Scenario* s) {
+// variants: [{name: n, set: ["key=value", ...]}, ...]. `where` receives, per variant and entry,
+// what a message about that entry starts with ("file:9:12: variant 'slow': ").
+void ReadVariants(const YAML::Node& root, const std::string& file, Scenario* s,
+                  std::vector<std::vector<std::string>>* where) {
   const YAML::Node& map = root;
   if (!map.IsMap() || !map["variants"]) return;
   const YAML::Node list = map["variants"];
@@ -392,13 +435,61 @@ void ReadVariants(const YAML::Node& root, const std::string& file, Scenario* s) 
     if (v.name.empty() || v.name.find_first_of("./ ") != std::string::npos) {
       entry.Fail("name", "expected a plain name (no dots, slashes or spaces)");
     }
+    for (std::size_t k = 0; k < s->variants.size(); ++k) {
+      if (s->variants[k].name == v.name) {
+        entry.Fail("name", "expected a name of its own, variants[" + std::to_string(k) +
+                               "] is already called '" + v.name + "'");
+      }
+    }
     const YAML::Node& e = list[i];
     if (!e["set"] || !e["set"].IsSequence()) entry.Fail("set", "expected a list of key=value");
-    for (const auto& item : e["set"]) v.set.push_back(item.as<std::string>());
+    std::vector<std::string> entry_where;
+    for (const auto& item : e["set"]) {
+      if (!item.IsScalar()) entry.Fail("set", "expected a list of key=value strings");
+      v.set.push_back(item.Scalar());
+      const YAML::Mark mark = item.Mark();
+      entry_where.push_back(file + ":" + std::to_string(mark.line + 1) + ":" +
+                            std::to_string(mark.column + 1) + ": variant '" + v.name + "': ");
+    }
     entry.Skip("set");
     entry.RejectUnknownKeys();
     s->variants.push_back(v);
+    where->push_back(entry_where);
   }
+}
+
+// The top-level keys a variant may not set: they describe the whole file, not one run.
+bool VariantMayNotSet(const std::string& key) {
+  for (const char* k : {"name", "expect", "variants"}) {
+    if (key == k || key.rfind(std::string(k) + ".", 0) == 0) return true;
+  }
+  return false;
+}
+
+// Reads `text` (the contents of `path`) with `overrides` applied, into a checked Scenario; the
+// expectations and variants are left to the caller.
+Scenario ReadScenario(const std::string& path, const std::string& text,
+                      const std::vector<std::pair<std::string, std::string>>& overrides,
+                      YAML::Node* root_out) {
+  YAML::Node root = ParseYaml(text, path);
+  if (!root.IsDefined() || root.IsNull()) {
+    throw ScenarioError(path + ": the file is empty; expected a map of scenario keys ({} for "
+                               "all defaults)");
+  }
+  std::vector<Override> overridden;
+  for (const auto& [assignment, prefix] : overrides) {
+    overridden.push_back(ApplyOverride(assignment, &root, prefix));
+  }
+  Scenario scenario;
+  scenario.source_path = path;
+  YamlReader reader(root, path, "", overridden, &scenario.origins);
+  VisitFields(reader, &scenario);
+  reader.Skip("expect");    // read by the caller: its keys are metric names
+  reader.Skip("variants");  // read by the caller: a list
+  reader.RejectUnknownKeys();
+  ReadExpectations(root, path, overridden, &scenario);
+  *root_out = root;
+  return scenario;
 }
 
 }  // namespace
@@ -447,44 +538,116 @@ const std::vector<std::string>& KnownMetrics() {
   return metrics;
 }
 
+namespace {
+
+// Walks the fields like YamlReader, but only collects each file key's dotted name and value.
+class FilePathCollector {
+ public:
+  FilePathCollector(std::map<std::string, std::string>* paths, std::string prefix)
+      : paths_(paths), prefix_(std::move(prefix)) {}
+  void Number(const char*, double*, Range = Range::Any()) {}
+  void Integer(const char*, int*, int, int) {}
+  void Unsigned(const char*, unsigned*) {}
+  void Bool(const char*, bool*) {}
+  void String(const char*, std::string*) {}
+  template <class E>
+  void Enum(const char*, E*, const EnumNames<E>&) {}
+  void Vector3(const char*, Eigen::Vector3d*, Range = Range::Any()) {}
+  void Vector6(const char*, Eigen::Matrix<double, 6, 1>*, Range = Range::Any()) {}
+  void Matrix3(const char*, Eigen::Matrix3d*) {}
+  void File(const char* key, std::string* value) { (*paths_)[Dotted(key)] = *value; }
+  template <class F>
+  void Section(const char* key, F visit) {
+    FilePathCollector child(paths_, Dotted(key));
+    visit(child);
+  }
+
+ private:
+  std::string Dotted(const char* key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  std::map<std::string, std::string>* paths_;
+  std::string prefix_;
+};
+
+// A variant's entry "robot.model=other.xml" with the path as the variant resolved it (absolute),
+// so that the resolved file means the same from any directory.
+std::string AbsolutePaths(const Variant& v, const std::string& assignment) {
+  if (!v.scenario) return assignment;
+  Scenario copy = *v.scenario;
+  std::map<std::string, std::string> paths;
+  FilePathCollector collector(&paths, "");
+  VisitFields(collector, &copy);
+  const std::size_t eq = assignment.find('=');
+  const auto it = paths.find(assignment.substr(0, eq));
+  if (it == paths.end() || it->second.empty()) return assignment;
+  YAML::Emitter quoted;
+  quoted << YAML::DoubleQuoted << it->second;
+  return it->first + "=" + quoted.c_str();
+}
+
+}  // namespace
+
+ScenarioError KeyError(const Scenario& scenario, const std::string& key,
+                       const std::string& message) {
+  return ScenarioError(PrefixOf(scenario, key) + key + ": " + message);
+}
+
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path);
   if (!in || std::filesystem::is_directory(path)) {
     throw ScenarioError(path + ": cannot open the scenario file");
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  YAML::Node root = ParseYaml(text.str(), path);
-  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  std::vector<std::string> overridden;
-  for (const std::string& o : overrides) overridden.push_back(ApplyOverride(o, &root));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  std::vector<std::pair<std::string, std::string>> command_line;
+  for (const std::string& o : overrides) command_line.emplace_back(o, "--set ");
 
-  Scenario scenario;
-  scenario.source_path = path;
+  YAML::Node root;
+  Scenario scenario = ReadScenario(path, text, command_line, &root);
   scenario.overrides = overrides;
-  YamlReader reader(root, path, "", overridden);
-  VisitFields(reader, &scenario);
-  reader.Skip("expect");    // read below: its keys are metric names
-  reader.Skip("variants");  // read below: a list
-  reader.RejectUnknownKeys();
-  ReadExpectations(root, path, overridden, &scenario);
-  ReadVariants(root, path, &scenario);
-  // each variant must itself load: check its overrides now, before anything runs
-  for (const Variant& v : scenario.variants) {
-    std::vector<std::string> all = overrides;
-    all.insert(all.end(), v.set.begin(), v.set.end());
-    YAML::Node copy = ParseYaml(text.str(), path);
-    if (!copy.IsDefined() || copy.IsNull()) copy = YAML::Node(YAML::NodeType::Map);
-    std::vector<std::string> keys;
-    for (const std::string& o : all) keys.push_back(ApplyOverride(o, &copy));
-    Scenario check;
-    YamlReader variant_reader(copy, path, "", keys);
-    VisitFields(variant_reader, &check);
-    variant_reader.Skip("expect");
-    variant_reader.Skip("variants");
-    variant_reader.RejectUnknownKeys();
+  std::vector<std::vector<std::string>> where;
+  ReadVariants(root, path, &scenario, &where);
+  CheckScenario(&scenario);
+
+  // each variant is the main run with its entries on top, checked in full before anything runs
+  for (std::size_t i = 0; i < scenario.variants.size(); ++i) {
+    Variant& v = scenario.variants[i];
+    std::vector<std::pair<std::string, std::string>> all = command_line;
+    for (std::size_t k = 0; k < v.set.size(); ++k) {
+      const std::string key = v.set[k].substr(0, v.set[k].find('='));
+      if (VariantMayNotSet(key)) {
+        throw ScenarioError(where[i][k] + key +
+                            ": a variant may not set this (it belongs to the whole file)");
+      }
+      all.emplace_back(v.set[k], where[i][k]);
+    }
+    YAML::Node variant_root;
+    Scenario changed;
+    try {
+      changed = ReadScenario(path, text, all, &variant_root);
+      CheckScenario(&changed);
+    } catch (const ScenarioError& e) {
+      // a message about a key the variant did not set still says which variant failed
+      const std::string what = e.what();
+      if (what.find("variant '" + v.name + "'") != std::string::npos) throw;
+      throw ScenarioError(what + " (in variant '" + v.name + "')");
+    }
+    changed.overrides = overrides;
+    changed.overrides.insert(changed.overrides.end(), v.set.begin(), v.set.end());
+    // a simulated scenario must never re-run itself on the real arm (nor swap its stylus)
+    if (changed.robot.backend != scenario.robot.backend) {
+      Fail(changed, "robot.backend",
+           std::string("a variant may not change the backend (the main run's is ") +
+               EnumName(scenario.robot.backend, kBackendNames) + ")");
+    }
+    if (changed.master.source != scenario.master.source) {
+      Fail(changed, "master.source",
+           std::string("a variant may not change the stylus source (the main run's is ") +
+               EnumName(scenario.master.source, kSourceNames) + ")");
+    }
+    changed.expect.clear();
+    v.scenario = std::make_shared<const Scenario>(std::move(changed));
   }
-  CheckScenario(path, &scenario);
   return scenario;
 }
 
@@ -506,7 +669,7 @@ std::string ResolvedYaml(const Scenario& scenario) {
   for (const Variant& v : s.variants) {
     out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << v.name << YAML::Key << "set"
         << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (const std::string& o : v.set) out << YAML::DoubleQuoted << o;
+    for (const std::string& o : v.set) out << YAML::DoubleQuoted << AbsolutePaths(v, o);
     out << YAML::EndSeq << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;

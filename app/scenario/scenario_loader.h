@@ -15,11 +15,23 @@
 namespace teleop::app {
 
 /// Loads `path` and applies `overrides` ("dotted.key=value", the command line's --set) on top.
-/// Throws ScenarioError.
+/// Throws ScenarioError. Rejected besides bad values: an empty file (or only comments), a key
+/// twice in one map ("set twice (lines 3 and 5)"), and a variant whose entries fail the full
+/// check, set name, expect or variants, or change robot.backend or master.source (a simulated
+/// scenario never re-runs itself on the real arm). Each variant comes back loaded
+/// (Variant::scenario). Paths come back absolute. What the files themselves contain (MJCF,
+/// URDF, trace) is checked by CheckScenarioInputs (app/run/scenario_inputs_check.h).
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
-/// The scenario with every value actually used, as YAML (scenario.resolved.yaml). Loading it
-/// again gives the same Scenario.
+/// The error for `key` of a loaded scenario: "<where it was set>: <key>: <message>", where is
+/// the key's line and column in the file, "--set" or a variant's entry (or, for a key left at its
+/// default, the position of its section or the file).
+ScenarioError KeyError(const Scenario& scenario, const std::string& key,
+                       const std::string& message);
+
+/// The scenario with every value actually used, as YAML (scenario.resolved.yaml): self-contained,
+/// every file path absolute, so it re-runs to the same log from any directory. Loading it again
+/// gives the same Scenario.
 std::string ResolvedYaml(const Scenario& scenario);
 
 /// The summary figures an `expect:` block may name.

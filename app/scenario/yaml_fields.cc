@@ -51,25 +51,32 @@ std::string Range::Describe() const {
 }
 
 YamlReader::YamlReader(const YAML::Node& node, std::string file, std::string prefix,
-                       std::vector<std::string> overridden)
+                       std::vector<Override> overridden, KeyOrigins* origins)
     : node_(node),
       file_(std::move(file)),
       prefix_(std::move(prefix)),
-      overridden_(std::move(overridden)) {
+      overridden_(std::move(overridden)),
+      origins_(origins) {
   if (node_ && !node_.IsNull() && !node_.IsMap()) {
-    throw ScenarioError(Where(node_, prefix_) + ": " + (prefix_.empty() ? "the file" : prefix_) +
+    throw ScenarioError(OriginOf(node_, prefix_).prefix + (prefix_.empty() ? "the file" : prefix_) +
                         ": expected a map of keys");
   }
 }
 
-std::string YamlReader::Where(const YAML::Node& node, const std::string& dotted) const {
-  // a value set on the command line has no position in the file
-  for (const std::string& key : overridden_) {
-    if (dotted == key || dotted.rfind(key + ".", 0) == 0) return "--set " + key;
+KeyOrigin YamlReader::OriginOf(const YAML::Node& node, const std::string& dotted) const {
+  // a value set from outside the file has no position in it; the last override of a key wins
+  for (auto o = overridden_.rbegin(); o != overridden_.rend(); ++o) {
+    if (dotted == o->key || dotted.rfind(o->key + ".", 0) == 0) return {o->prefix, true};
   }
   const YAML::Mark mark = node.Mark();
-  if (mark.line < 0) return file_;
-  return file_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+  if (mark.line < 0) return {file_ + ": ", false};
+  return {file_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) + ": ",
+          false};
+}
+
+KeyOrigin YamlReader::Origin(const char* key) const {
+  const YAML::Node& map = node_;
+  return OriginOf(Has(key) ? map[key] : node_, Dotted(key));
 }
 
 std::string YamlReader::Dotted(const char* key) const {
@@ -77,17 +84,16 @@ std::string YamlReader::Dotted(const char* key) const {
 }
 
 void YamlReader::Fail(const char* key, const std::string& message) const {
-  const YAML::Node& map = node_;
-  const YAML::Node child = Has(key) ? map[key] : YAML::Node(YAML::NodeType::Undefined);
-  throw ScenarioError(Where(child ? child : node_, Dotted(key)) + ": " + Dotted(key) + ": " +
-                      message);
+  throw ScenarioError(Origin(key).prefix + Dotted(key) + ": " + message);
 }
 
 YAML::Node YamlReader::Find(const char* key) {
   used_.emplace_back(key);
   if (!Has(key)) return YAML::Node(YAML::NodeType::Undefined);
   const YAML::Node& map = node_;  // const lookup never inserts
-  return map[key];
+  const YAML::Node found = map[key];
+  if (origins_ != nullptr) (*origins_)[Dotted(key)] = OriginOf(found, Dotted(key));
+  return found;
 }
 
 bool YamlReader::Has(const char* key) const {
@@ -98,12 +104,12 @@ bool YamlReader::Has(const char* key) const {
 double YamlReader::ParseNumber(const char* key, const YAML::Node& node, Range range) const {
   double x = 0.0;
   if (!node.IsScalar() || !ParseFinite(node.Scalar(), &x)) {
-    throw ScenarioError(Where(node, Dotted(key)) + ": " + Dotted(key) + ": expected " +
+    throw ScenarioError(OriginOf(node, Dotted(key)).prefix + Dotted(key) + ": expected " +
                         range.Describe() + ", got '" +
                         (node.IsScalar() ? node.Scalar() : "a list or map") + "'");
   }
   if (!range.Contains(x)) {
-    throw ScenarioError(Where(node, Dotted(key)) + ": " + Dotted(key) + ": expected " +
+    throw ScenarioError(OriginOf(node, Dotted(key)).prefix + Dotted(key) + ": expected " +
                         range.Describe() + ", got " + node.Scalar());
   }
   return x;
@@ -158,7 +164,8 @@ void YamlReader::File(const char* key, std::string* value) {
   if (path.empty()) return;
   std::filesystem::path resolved(path);
   if (resolved.is_relative()) resolved = std::filesystem::path(file_).parent_path() / resolved;
-  resolved = resolved.lexically_normal();
+  // absolute: the resolved scenario (and every message) must not depend on the working directory
+  resolved = std::filesystem::absolute(resolved).lexically_normal();
   if (!std::filesystem::is_regular_file(resolved)) {
     Fail(key, "expected an existing file, no such file '" + resolved.string() + "'");
   }
@@ -213,7 +220,7 @@ void YamlReader::Matrix3(const char* key, Eigen::Matrix3d* value) {
 void YamlReader::Section(const char* key, const std::function<void(YamlReader&)>& visit) {
   const YAML::Node n = Find(key);
   if (!n) return;
-  YamlReader child(n, file_, Dotted(key), overridden_);
+  YamlReader child(n, file_, Dotted(key), overridden_, origins_);
   visit(child);
   child.RejectUnknownKeys();
 }
@@ -223,7 +230,7 @@ void YamlReader::RejectUnknownKeys() const {
   for (const auto& item : node_) {
     const std::string key = item.first.as<std::string>();
     if (std::find(used_.begin(), used_.end(), key) == used_.end()) {
-      throw ScenarioError(Where(item.first, Dotted(key.c_str())) + ": " + Dotted(key.c_str()) +
+      throw ScenarioError(OriginOf(item.first, Dotted(key.c_str())).prefix + Dotted(key.c_str()) +
                           ": unknown key (expected one of: " + Join(used_) + ")");
     }
   }
@@ -274,19 +281,66 @@ void YamlWriter::Section(const char* key, const std::function<void(YamlWriter&)>
   *out_ << YAML::EndMap;
 }
 
+namespace {
+
+std::string Child(const std::string& dotted, const std::string& key) {
+  return dotted.empty() ? key : dotted + "." + key;
+}
+
+// Every map in the tree has each key once, and every key is a plain scalar (yaml-cpp keeps a
+// repeated key, and a lookup silently finds the first).
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& file, const std::string& dotted) {
+  const auto at = [&file](const YAML::Mark& mark) {
+    return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) + ": ";
+  };
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      RejectDuplicateKeys(node[i], file, dotted + "[" + std::to_string(i) + "]");
+    }
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::vector<std::pair<std::string, YAML::Mark>> seen;
+  for (const auto& item : node) {
+    if (!item.first.IsScalar()) {
+      throw ScenarioError(at(item.first.Mark()) + (dotted.empty() ? "the file" : dotted) +
+                          ": expected a plain key, found a list or map as a key");
+    }
+    const std::string key = item.first.Scalar();
+    const YAML::Mark mark = item.first.Mark();
+    for (const auto& [other, first] : seen) {
+      if (other != key) continue;
+      const std::string both =
+          first.line != mark.line
+              ? "lines " + std::to_string(first.line + 1) + " and " + std::to_string(mark.line + 1)
+              : "line " + std::to_string(mark.line + 1) + ", columns " +
+                    std::to_string(first.column + 1) + " and " + std::to_string(mark.column + 1);
+      throw ScenarioError(at(mark) + Child(dotted, key) + ": set twice (" + both +
+                          "); expected each key once");
+    }
+    seen.emplace_back(key, mark);
+    RejectDuplicateKeys(item.second, file, Child(dotted, key));
+  }
+}
+
+}  // namespace
+
 YAML::Node ParseYaml(const std::string& text, const std::string& file) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
                         std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
   }
+  RejectDuplicateKeys(root, file, "");
+  return root;
 }
 
-std::string ApplyOverride(const std::string& assignment, YAML::Node* root) {
+Override ApplyOverride(const std::string& assignment, YAML::Node* root, const std::string& prefix) {
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw ScenarioError("--set " + assignment +
+    throw ScenarioError(prefix + assignment +
                         ": expected key=value (e.g. haptics.deadband_m=0.003)");
   }
   const std::string path = assignment.substr(0, eq);
@@ -294,19 +348,26 @@ std::string ApplyOverride(const std::string& assignment, YAML::Node* root) {
   try {
     value = YAML::Load(assignment.substr(eq + 1));
   } catch (const YAML::ParserException& e) {
-    throw ScenarioError("--set " + assignment + ": the value is not valid YAML: " + e.msg);
+    throw ScenarioError(prefix + assignment + ": the value is not valid YAML: " + e.msg);
+  }
+  try {
+    RejectDuplicateKeys(value, "", path);
+  } catch (const ScenarioError&) {
+    throw ScenarioError(prefix + assignment +
+                        ": the value repeats a key or has a list or map as a key; expected each "
+                        "key once");
   }
   // walk the dotted path, creating maps where needed
   std::vector<std::string> keys;
   for (std::size_t start = 0; start <= path.size();) {
     const std::size_t dot = std::min(path.find('.', start), path.size());
     keys.push_back(path.substr(start, dot - start));
-    if (keys.back().empty()) throw ScenarioError("--set " + assignment + ": empty key in the path");
+    if (keys.back().empty()) throw ScenarioError(prefix + assignment + ": empty key in the path");
     start = dot + 1;
   }
   if (!root->IsMap()) {
     if (root->IsDefined() && !root->IsNull()) {
-      throw ScenarioError("--set " + assignment + ": the scenario is not a map of keys");
+      throw ScenarioError(prefix + assignment + ": the scenario is not a map of keys");
     }
     *root = YAML::Node(YAML::NodeType::Map);
   }
@@ -314,14 +375,14 @@ std::string ApplyOverride(const std::string& assignment, YAML::Node* root) {
   for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
     YAML::Node next = chain.back()[keys[i]];
     if (next && !next.IsMap()) {
-      throw ScenarioError("--set " + assignment + ": '" + keys[i] + "' is not a section");
+      throw ScenarioError(prefix + assignment + ": '" + keys[i] + "' is not a section");
     }
     if (!next) next = YAML::Node(YAML::NodeType::Map);
     chain.back()[keys[i]] = next;
     chain.push_back(next);
   }
   chain.back()[keys.back()] = value;
-  return path;
+  return {path, prefix};
 }
 
 }  // namespace teleop::app

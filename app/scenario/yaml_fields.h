@@ -12,6 +12,9 @@
 /// stands, absent keys keep the struct's default, and a key nobody asked for is an error. Every
 /// error names the file, line and column, the dotted key and what was expected; the first one
 /// throws ScenarioError. YamlWriter walks the same fields to emit the resolved values.
+///
+/// A key may appear once per map: ParseYaml rejects a second one anywhere in the file (yaml-cpp
+/// keeps both and lookups find the first).
 
 #include <yaml-cpp/yaml.h>
 
@@ -22,6 +25,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "app/scenario/key_origin.h"
 
 namespace teleop::app {
 
@@ -60,12 +65,20 @@ struct Range {
   std::string Describe() const;  ///< "a number > 0", "a number in [0, 1]", ...
 };
 
+/// A value set outside the file's own text (ApplyOverride): the dotted key it set, and what
+/// messages about it (and about any key below it) start with instead of a position in the file.
+struct Override {
+  std::string key;
+  std::string prefix;  ///< "--set " or "f.yaml:9:12: variant 'slow': "
+};
+
 class YamlReader {
  public:
   /// `file` names the source in messages; `prefix` is the dotted path of `node` ("" at the top);
-  /// `overridden` lists the dotted keys set from the command line (errors there name the --set).
+  /// `overridden` lists the values set from outside the file (errors there name their source).
+  /// With `origins`, every key read records where it came from (nested sections too).
   YamlReader(const YAML::Node& node, std::string file, std::string prefix,
-             std::vector<std::string> overridden = {});
+             std::vector<Override> overridden = {}, KeyOrigins* origins = nullptr);
 
   void Number(const char* key, double* value, Range range = Range::Any());
   void Integer(const char* key, int* value, int lo, int hi);
@@ -73,7 +86,8 @@ class YamlReader {
   void Bool(const char* key, bool* value);
   void String(const char* key, std::string* value);
   /// A path to an existing file, relative to the directory of the file being read; stored
-  /// resolved. A missing file fails at the key's position.
+  /// absolute and normalised (so a resolved scenario runs from any directory). A missing file
+  /// fails at the key's position.
   void File(const char* key, std::string* value);
   /// A string that must be one of `choices`.
   void Choice(const char* key, std::string* value, const std::vector<std::string>& choices);
@@ -104,10 +118,13 @@ class YamlReader {
 
   /// Throws ScenarioError for `key` at its position: "<where>: <dotted key>: <message>".
   [[noreturn]] void Fail(const char* key, const std::string& message) const;
+  /// Where `key`'s value came from (its line in the file, or its override).
+  KeyOrigin Origin(const char* key) const;
 
  private:
   YAML::Node Find(const char* key);
-  std::string Where(const YAML::Node& node, const std::string& dotted) const;
+  /// What a message about `dotted` at `node` starts with: "file:line:col: ", "--set ", ...
+  KeyOrigin OriginOf(const YAML::Node& node, const std::string& dotted) const;
   std::string Dotted(const char* key) const;
   void ReadVector(const char* key, double* out, int n, Range range);
   double ParseNumber(const char* key, const YAML::Node& node, Range range) const;
@@ -116,7 +133,8 @@ class YamlReader {
   std::string file_;
   std::string prefix_;
   std::vector<std::string> used_;
-  std::vector<std::string> overridden_;
+  std::vector<Override> overridden_;
+  KeyOrigins* origins_;
 };
 
 class YamlWriter {
@@ -147,13 +165,16 @@ class YamlWriter {
 };
 
 /// Parses `text` (the contents of `file`) into a YAML node. Throws ScenarioError with the parser's
-/// position.
+/// position, or at the second of two equal keys in one map (anywhere in the tree): "file:5:3:
+/// haptics.deadband_m: set twice (lines 3 and 5); expected each key once".
 YAML::Node ParseYaml(const std::string& text, const std::string& file);
 
-/// Applies one command-line override "dotted.key=value" to `root` (the value is parsed as YAML, so
-/// "[0.3, 0, 0.2]" is a list). Throws ScenarioError naming the override if it is malformed or
-/// walks through something that is not a map.
-/// Returns the dotted key it set.
-std::string ApplyOverride(const std::string& assignment, YAML::Node* root);
+/// Applies one override "dotted.key=value" to `root` (the value is parsed as YAML, so
+/// "[0.3, 0, 0.2]" is a list). `prefix` names its source in messages: "--set " for the command
+/// line, "f.yaml:9:12: variant 'slow': " for a variant's entry. Throws ScenarioError naming the
+/// override if it is malformed or walks through something that is not a map.
+/// Returns the dotted key it set, with `prefix`.
+Override ApplyOverride(const std::string& assignment, YAML::Node* root,
+                       const std::string& prefix = "--set ");
 
 }  // namespace teleop::app

@@ -692,7 +692,7 @@ TEST(UdpStylusRunTest, TheScenarioReadsAndChecksMasterUdp) {
   EXPECT_NE(LoadError("master: {udp: {stale_after_s: 0}}\n").find("master.udp.stale_after_s"),
             std::string::npos);
   EXPECT_NE(LoadError("master: {udp: {address: localhost}}\n")
-                .find("master.udp: address: expected an IPv4 address literal"),
+                .find("master.udp.address: expected an IPv4 address literal"),
             std::string::npos);
   EXPECT_NE(LoadError("master: {udp: {host: 127.0.0.1}}\n").find("master.udp.host"),
             std::string::npos);

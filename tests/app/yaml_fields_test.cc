@@ -34,7 +34,7 @@ void VisitFields(V& v, Outer* p) {
 
 Outer Read(const std::string& text, const std::vector<std::string>& overrides = {}) {
   YAML::Node root = ParseYaml(text, "t.yaml");
-  std::vector<std::string> set;
+  std::vector<Override> set;
   for (const auto& o : overrides) set.push_back(ApplyOverride(o, &root));
   Outer out;
   YamlReader reader(root, "t.yaml", "", set);
@@ -87,12 +87,62 @@ TEST(YamlFieldsTest, OverridesReplaceOrAddValues) {
   EXPECT_EQ(o.inner.gain, 5.0);
   EXPECT_EQ(o.inner.offset, Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(o.count, 7);
-  EXPECT_EQ(ErrorOf("", {"inner.gain=0"}),
-            "--set inner.gain: inner.gain: expected a number > 0, got 0");
+  EXPECT_EQ(ErrorOf("", {"inner.gain=0"}), "--set inner.gain: expected a number > 0, got 0");
   EXPECT_THROW(Read("", {"novalue"}), ScenarioError);
   EXPECT_THROW(Read("name: a\n", {"name.sub=1"}), ScenarioError);  // name is not a section
   EXPECT_EQ(ErrorOf("", {"inner.bogus=1"}),
-            "--set inner.bogus: inner.bogus: unknown key (expected one of: gain, offset)");
+            "--set inner.bogus: unknown key (expected one of: gain, offset)");
+  EXPECT_EQ(ErrorOf("", {"novalue"}),
+            "--set novalue: expected key=value (e.g. haptics.deadband_m=0.003)");
+  EXPECT_EQ(ErrorOf("", {"inner={gain: 1, gain: 2}"}),
+            "--set inner={gain: 1, gain: 2}: the value repeats a key or has a list or map as a "
+            "key; expected each key once");
+}
+
+TEST(YamlFieldsTest, OverridesCarryTheirSourceIntoMessages) {
+  YAML::Node root = ParseYaml("inner: {gain: 2}\n", "t.yaml");
+  const Override o = ApplyOverride("inner.gain=-1", &root, "t.yaml:9:5: variant 'v': ");
+  EXPECT_EQ(o.key, "inner.gain");
+  Outer out;
+  KeyOrigins origins;
+  YamlReader reader(root, "t.yaml", "", {o}, &origins);
+  try {
+    VisitFields(reader, &out);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_STREQ(e.what(), "t.yaml:9:5: variant 'v': inner.gain: expected a number > 0, got -1");
+  }
+  EXPECT_THROW(ApplyOverride("novalue", &root, "t.yaml:9:5: variant 'v': "), ScenarioError);
+}
+
+TEST(YamlFieldsTest, ReaderRecordsWhereEachKeyWasSet) {
+  YAML::Node root = ParseYaml("name: box\ninner:\n  gain: 2\n", "t.yaml");
+  const Override o = ApplyOverride("count=4", &root);
+  Outer out;
+  KeyOrigins origins;
+  YamlReader reader(root, "t.yaml", "", {o}, &origins);
+  VisitFields(reader, &out);
+  EXPECT_EQ(origins["name"].prefix, "t.yaml:1:7: ");
+  EXPECT_FALSE(origins["name"].overridden);
+  EXPECT_EQ(origins["inner.gain"].prefix, "t.yaml:3:9: ");
+  EXPECT_EQ(origins["count"].prefix, "--set ");
+  EXPECT_TRUE(origins["count"].overridden);
+  EXPECT_EQ(origins.count("on"), 0u);  // left at its default
+}
+
+TEST(YamlFieldsTest, AKeyTwiceInOneMapNamesBothLines) {
+  EXPECT_EQ(ErrorOf("name: a\ncount: 1\nname: b\n"),
+            "t.yaml:3:1: name: set twice (lines 1 and 3); expected each key once");
+  EXPECT_EQ(ErrorOf("inner:\n  gain: 1\n  offset: [0, 0, 0]\n  gain: 2\n"),
+            "t.yaml:4:3: inner.gain: set twice (lines 2 and 4); expected each key once");
+  EXPECT_EQ(ErrorOf("inner: {gain: 1, gain: 2}\n"),
+            "t.yaml:1:18: inner.gain: set twice (line 1, columns 9 and 18); expected each key "
+            "once");
+  // anywhere in the tree: inside a list of maps too
+  EXPECT_EQ(ErrorOf("list:\n  - {a: 1}\n  - {b: 1,\n     b: 2}\n"),
+            "t.yaml:4:6: list[1].b: set twice (lines 3 and 4); expected each key once");
+  EXPECT_EQ(ErrorOf("? [a, b]\n: 1\n"),
+            "t.yaml:1:3: the file: expected a plain key, found a list or map as a key");
 }
 
 TEST(YamlFieldsTest, MalformedYamlNamesThePosition) {
