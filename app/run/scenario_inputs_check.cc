@@ -79,7 +79,8 @@ class InputsChecker {
       try {
         it = models_.emplace(s.robot.model, LoadMjcf(s.robot.model)).first;
       } catch (const MujocoLoadError& e) {
-        throw KeyError(s, "robot.model", std::string("expected an MJCF MuJoCo compiles: ") + e.what());
+        throw KeyError(s, "robot.model",
+                       std::string("expected an MJCF MuJoCo compiles: ") + e.what());
       }
     }
     const mjModel& m = *it->second;
@@ -94,17 +95,19 @@ class InputsChecker {
       }
       bool actuated = false;
       for (int a = 0; a < m.nu; ++a) {
-        actuated = actuated || (m.actuator_trntype[a] == mjTRN_JOINT && m.actuator_trnid[2 * a] == joint);
+        actuated =
+            actuated || (m.actuator_trntype[a] == mjTRN_JOINT && m.actuator_trnid[2 * a] == joint);
       }
       if (!actuated) {
-        throw KeyError(s, "robot.model", "expected an actuator on joint '" + name + "' (the servo model)");
+        throw KeyError(s, "robot.model",
+                       "expected an actuator on joint '" + name + "' (the servo model)");
       }
     }
     if (s.robot.backend == RobotBackendKind::kHardware) return;  // only the servo model is read
     const MujocoRobotConfig robot;
-    for (const auto& [type, name, what] :
-         {std::tuple{mjOBJ_SITE, robot.ee_site, "a site"}, std::tuple{mjOBJ_BODY, robot.base_body, "a body"},
-          std::tuple{mjOBJ_BODY, robot.contact_body, "a body"}}) {
+    for (const auto& [type, name, what] : {std::tuple{mjOBJ_SITE, robot.ee_site, "a site"},
+                                           std::tuple{mjOBJ_BODY, robot.base_body, "a body"},
+                                           std::tuple{mjOBJ_BODY, robot.contact_body, "a body"}}) {
       if (mj_name2id(&m, type, name.c_str()) < 0) {
         throw KeyError(s, "robot.model", std::string("expected ") + what + " named '" + name + "'");
       }

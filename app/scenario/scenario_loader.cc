@@ -29,9 +29,10 @@ const EnumNames<MasterSource> kSourceNames = {{MasterSource::kSynthetic, "synthe
                                               {MasterSource::kRecorded, "recorded"},
                                               {MasterSource::kTouch, "touch"},
                                               {MasterSource::kUdp, "udp"}};
-const EnumNames<MappingRotation> kRotationNames = {{MappingRotation::kTouchToRobot, "touch_to_robot"},
-                                                   {MappingRotation::kIdentity, "identity"},
-                                                   {MappingRotation::kMatrix, "matrix"}};
+const EnumNames<MappingRotation> kRotationNames = {
+    {MappingRotation::kTouchToRobot, "touch_to_robot"},
+    {MappingRotation::kIdentity, "identity"},
+    {MappingRotation::kMatrix, "matrix"}};
 const EnumNames<IkSolverKind> kSolverNames = {{IkSolverKind::kResolvedRate, "rrmc"},
                                               {IkSolverKind::kSeiko, "seiko"}};
 const EnumNames<IkFeedback> kFeedbackNames = {{IkFeedback::kModel, "model"},
@@ -313,10 +314,10 @@ void CheckScenario(Scenario* s) {
   const double ratio = 1.0 / (r.haptic_hz * r.physics_dt_s);
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || std::round(ratio) < 1) {
     // name the key the user changed last: an override, else the one the file sets
-    const bool haptic = Overridden(*s, "rates.haptic_hz") ||
-                        (!Overridden(*s, "rates.physics_dt_s") &&
-                         s->origins.count("rates.haptic_hz") > 0 &&
-                         s->origins.count("rates.physics_dt_s") == 0);
+    const bool haptic =
+        Overridden(*s, "rates.haptic_hz") ||
+        (!Overridden(*s, "rates.physics_dt_s") && s->origins.count("rates.haptic_hz") > 0 &&
+         s->origins.count("rates.physics_dt_s") == 0);
     Fail(*s, haptic ? "rates.haptic_hz" : "rates.physics_dt_s",
          "the haptic period 1/haptic_hz (" + FormatNumber(1.0 / r.haptic_hz) +
              " s) must be a whole multiple of physics_dt_s (" + FormatNumber(r.physics_dt_s) +
@@ -473,8 +474,9 @@ Scenario ReadScenario(const std::string& path, const std::string& text,
                       YAML::Node* root_out) {
   YAML::Node root = ParseYaml(text, path);
   if (!root.IsDefined() || root.IsNull()) {
-    throw ScenarioError(path + ": the file is empty; expected a map of scenario keys ({} for "
-                               "all defaults)");
+    throw ScenarioError(path +
+                        ": the file is empty; expected a map of scenario keys ({} for "
+                        "all defaults)");
   }
   std::vector<Override> overridden;
   for (const auto& [assignment, prefix] : overrides) {

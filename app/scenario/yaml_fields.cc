@@ -70,8 +70,9 @@ KeyOrigin YamlReader::OriginOf(const YAML::Node& node, const std::string& dotted
   }
   const YAML::Mark mark = node.Mark();
   if (mark.line < 0) return {file_ + ": ", false};
-  return {file_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) + ": ",
-          false};
+  return {
+      file_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) + ": ",
+      false};
 }
 
 KeyOrigin YamlReader::Origin(const char* key) const {
@@ -289,9 +290,11 @@ std::string Child(const std::string& dotted, const std::string& key) {
 
 // Every map in the tree has each key once, and every key is a plain scalar (yaml-cpp keeps a
 // repeated key, and a lookup silently finds the first).
-void RejectDuplicateKeys(const YAML::Node& node, const std::string& file, const std::string& dotted) {
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& file,
+                         const std::string& dotted) {
   const auto at = [&file](const YAML::Mark& mark) {
-    return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) + ": ";
+    return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) +
+           ": ";
   };
   if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i) {

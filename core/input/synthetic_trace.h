@@ -17,7 +17,7 @@
 
 namespace teleop {
 
-/// The scenario names them hold, line, circle, approach_and_press (app/scenario/scenario_loader.cc).
+/// The shape of a synthetic trace.
 enum class TraceKind { kHold, kLine, kCircle, kApproachAndPress };
 
 struct TremorParams {

@@ -206,23 +206,26 @@ TEST(ScenarioLoaderTest, AnEmptyFileIsAnError) {
   EXPECT_EQ(ErrorOf(""), expected);
   EXPECT_EQ(ErrorOf("# nothing but a comment\n\n"), expected);
   EXPECT_EQ(ErrorOf("", {"duration_s=1"}), expected);
-  const testing::CliResult r = testing::RunTeleop({"validate", testing::WriteTempFile("e.yaml", "")});
+  const testing::CliResult r =
+      testing::RunTeleop({"validate", testing::WriteTempFile("e.yaml", "")});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_NE(r.err.find("e.yaml: the file is empty"), std::string::npos) << r.err;
 }
 
 TEST(ScenarioLoaderTest, AKeyTwiceIsAnErrorNamingBothLines) {
-  EXPECT_EQ(ErrorOf("haptics:\n  deadband_m: 0.003\n  stiffness_n_per_m: 300\n  deadband_m: 0.004\n"),
-            "bad.yaml:4:3: haptics.deadband_m: set twice (lines 2 and 4); expected each key once");
+  EXPECT_EQ(
+      ErrorOf("haptics:\n  deadband_m: 0.003\n  stiffness_n_per_m: 300\n  deadband_m: 0.004\n"),
+      "bad.yaml:4:3: haptics.deadband_m: set twice (lines 2 and 4); expected each key once");
   EXPECT_EQ(ErrorOf("duration_s: 2\nhaptics: {}\nduration_s: 3\n"),
             "bad.yaml:3:1: duration_s: set twice (lines 1 and 3); expected each key once");
-  EXPECT_EQ(ErrorOf("expect:\n  feedback.max_force_n: {max: 3}\n  feedback.max_force_n: {max: 2}\n"),
-            "bad.yaml:3:3: expect.feedback.max_force_n: set twice (lines 2 and 3); expected each "
-            "key once");
+  EXPECT_EQ(
+      ErrorOf("expect:\n  feedback.max_force_n: {max: 3}\n  feedback.max_force_n: {max: 2}\n"),
+      "bad.yaml:3:3: expect.feedback.max_force_n: set twice (lines 2 and 3); expected each "
+      "key once");
   EXPECT_EQ(ErrorOf("variants:\n  - name: a\n    set: []\n    name: b\n"),
             "bad.yaml:4:5: variants[0].name: set twice (lines 2 and 4); expected each key once");
-  const testing::CliResult r = testing::RunTeleop(
-      {"validate", testing::WriteTempFile("twice.yaml", "seed: 1\nseed: 2\n")});
+  const testing::CliResult r =
+      testing::RunTeleop({"validate", testing::WriteTempFile("twice.yaml", "seed: 1\nseed: 2\n")});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_NE(r.err.find("twice.yaml:2:1: seed: set twice (lines 1 and 2)"), std::string::npos)
       << r.err;
@@ -241,8 +244,9 @@ TEST(ScenarioLoaderTest, EachVariantGetsTheFullCheckAndNamesItsLine) {
   EXPECT_EQ(ErrorOf(head + "  - {name: v, set: [novalue]}\n"),
             "bad.yaml:3:21: variant 'v': novalue: expected key=value (e.g. "
             "haptics.deadband_m=0.003)");
-  EXPECT_EQ(ErrorOf(head + "  - {name: v, set: [haptics.max_force_n=0]}\n"),
-            "bad.yaml:3:21: variant 'v': haptics.max_force_n: expected a number in (0, 100], got 0");
+  EXPECT_EQ(
+      ErrorOf(head + "  - {name: v, set: [haptics.max_force_n=0]}\n"),
+      "bad.yaml:3:21: variant 'v': haptics.max_force_n: expected a number in (0, 100], got 0");
   // a problem of a key the variant did not set still names the variant
   EXPECT_EQ(ErrorOf(head + "  - {name: huge, set: [mapping.force_scale=1e7]}\n"),
             "bad.yaml: haptics: force_scale must be in [1e-6, 1e6] (in variant 'huge')");
@@ -273,7 +277,8 @@ TEST(ScenarioLoaderTest, AVariantCannotSwitchToTheRealArmOrAnotherStylus) {
             "source (the main run's is synthetic)");
   // the command line's backend applies to the main run and its variants alike
   const Scenario s = LoadScenario(
-      testing::WriteTempFile("ok.yaml", "variants:\n  - {name: soft, set: [haptics.stiffness_n_per_m=100]}\n"),
+      testing::WriteTempFile("ok.yaml",
+                             "variants:\n  - {name: soft, set: [haptics.stiffness_n_per_m=100]}\n"),
       {"robot.backend=hardware"});
   ASSERT_EQ(s.variants.size(), 1u);
   ASSERT_NE(s.variants[0].scenario, nullptr);
@@ -319,9 +324,9 @@ TEST(ScenarioLoaderTest, TheResolvedFileReRunsToTheSameLogFromAnyFolder) {
   {
     // as a user types it in the source tree: a relative scenario path with a recorded trace
     WorkingDirectory cd(SourceTreeRoot());
-    const testing::CliResult first =
-        testing::RunTeleop({"run", "scenarios/recorded_replay.yaml", "--out", dir + "/first",
-                            "--quiet", "--no-plots", "--set", "duration_s=0.3", "--set", "expect={}"});
+    const testing::CliResult first = testing::RunTeleop(
+        {"run", "scenarios/recorded_replay.yaml", "--out", dir + "/first", "--quiet", "--no-plots",
+         "--set", "duration_s=0.3", "--set", "expect={}"});
     ASSERT_EQ(first.code, kExitOk) << first.err;
   }
   std::filesystem::copy_file(dir + "/first/scenario.resolved.yaml", dir + "/elsewhere/copy.yaml",
@@ -343,8 +348,9 @@ TEST(ScenarioLoaderTest, TheModelIsCompiledAndMustHaveWhatTheRunLooksUp) {
   const std::string dir = TestDir();
   std::ofstream(dir + "/broken.xml") << "<mujoco><worldbody><body>\n";
   std::ofstream(dir + "/empty.xml") << "<mujoco><worldbody/></mujoco>\n";
-  const std::string broken = "bad.yaml:1:16: robot.model: expected an MJCF MuJoCo compiles: " +
-                             dir + "/broken.xml: XML parse error";  // then MuJoCo's own text
+  const std::string broken =
+      "bad.yaml:1:16: robot.model: expected an MJCF MuJoCo compiles: " + dir +
+      "/broken.xml: XML parse error";  // then MuJoCo's own text
   EXPECT_EQ(DeepErrorOf("robot: {model: broken.xml}\n").substr(0, broken.size()), broken);
   EXPECT_EQ(DeepErrorOf("robot: {model: empty.xml}\n"),
             "bad.yaml:1:16: robot.model: expected a joint named 'waist' (as in robot.urdf), found "
@@ -407,12 +413,14 @@ TEST(ScenarioLoaderTest, TheRecordedTraceIsReadAndEveryBadRowNamed) {
   many << "t,x,y,z\n";
   for (int i = 0; i < 60; ++i) many << i << ",0,0\n";
   many.close();
-  const std::string listed = DeepErrorOf("master: {source: recorded, recorded: {file: many.csv}}\n");
+  const std::string listed =
+      DeepErrorOf("master: {source: recorded, recorded: {file: many.csv}}\n");
   EXPECT_NE(listed.find("/many.csv:51: expected 4 fields"), std::string::npos) << listed;
   EXPECT_EQ(listed.find("/many.csv:52: expected"), std::string::npos) << listed;
   EXPECT_NE(listed.find("/many.csv: and 10 more bad rows"), std::string::npos) << listed;
-  const testing::CliResult r = testing::RunTeleop({"validate", testing::WriteTempFile(
-      "tr.yaml", "master: {source: recorded, recorded: {file: t.csv}}\n")});
+  const testing::CliResult r = testing::RunTeleop(
+      {"validate",
+       testing::WriteTempFile("tr.yaml", "master: {source: recorded, recorded: {file: t.csv}}\n")});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_NE(r.err.find("/t.csv:6: expected 5 fields"), std::string::npos) << r.err;
 }
