@@ -390,13 +390,16 @@ void ReadExpectationEntries(const YAML::Node& node, const std::string& prefix,
     const std::string key = item.first.as<std::string>();
     const std::string metric = prefix == "expect" ? key : prefix.substr(7) + "." + key;
     const YAML::Node& bounds_node = item.second;
-    const bool leaf = bounds_node.IsMap() && (bounds_node["min"] || bounds_node["max"]);
+    const auto& known = KnownMetrics();
+    const bool is_metric = std::find(known.begin(), known.end(), metric) != known.end();
+    // a known figure's map holds its bounds (so a misspelt bound is named as one)
+    const bool leaf =
+        bounds_node.IsMap() && (is_metric || bounds_node["min"] || bounds_node["max"]);
     if (!leaf && bounds_node.IsMap()) {
       ReadExpectationEntries(bounds_node, prefix + "." + key, file, overridden, s);
       continue;
     }
-    const auto& known = KnownMetrics();
-    if (std::find(known.begin(), known.end(), metric) == known.end()) {
+    if (!is_metric) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
       outer.Fail(key.c_str(), "unknown summary figure (expected one of: " + list + ")");

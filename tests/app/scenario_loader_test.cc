@@ -133,6 +133,9 @@ TEST(ScenarioLoaderTest, BadInputNamesFileLineColumnAndKey) {
             "multiple of physics_dt_s (0.002 s)");
   EXPECT_EQ(ErrorOf("expect: {feedback.bogus: {max: 1}}\n").substr(0, 60),
             "bad.yaml:1:26: expect.feedback.bogus: unknown summary figure");
+  EXPECT_EQ(ErrorOf("expect: {feedback: {max_force_n: {mix: 1}}}\n"),
+            "bad.yaml:1:35: expect.feedback.max_force_n.mix: unknown key (expected one of: min, "
+            "max)");
   EXPECT_EQ(ErrorOf("expect: {feedback.max_force_n: {min: 2, max: 1}}\n"),
             "bad.yaml:1:32: expect.feedback.max_force_n: min is above max");
   EXPECT_EQ(ErrorOf("duration_s: 5\nname: two words\n"),
