@@ -123,11 +123,14 @@ void YamlReader::Number(const char* key, double* value, Range range) {
 void YamlReader::Integer(const char* key, int* value, int lo, int hi) {
   const YAML::Node n = Find(key);
   if (!n) return;
-  const double x = ParseNumber(key, n, Range::Closed(lo, hi));
-  if (x != std::floor(x)) {
-    Fail(key,
-         "expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  const std::string expected =
+      "expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  double x = 0.0;
+  if (!n.IsScalar() || !ParseFinite(n.Scalar(), &x)) {
+    Fail(key, expected + ", got '" + (n.IsScalar() ? n.Scalar() : "a list or map") + "'");
   }
+  if (x != std::floor(x)) Fail(key, expected);
+  if (x < lo || x > hi) Fail(key, expected + ", got " + n.Scalar());
   *value = static_cast<int>(x);
 }
 
