@@ -65,7 +65,8 @@ TEST(YamlFieldsTest, ErrorsNameFileLineColumnKeyAndExpectation) {
   EXPECT_EQ(ErrorOf("name: a\ninner:\n  gain: -1\n"),
             "t.yaml:3:9: inner.gain: expected a number > 0, got -1");
   EXPECT_EQ(ErrorOf("count: 2.5\n"), "t.yaml:1:8: count: expected a whole number in [0, 10]");
-  EXPECT_EQ(ErrorOf("count: 11\n"), "t.yaml:1:8: count: expected a whole number in [0, 10], got 11");
+  EXPECT_EQ(ErrorOf("count: 11\n"),
+            "t.yaml:1:8: count: expected a whole number in [0, 10], got 11");
   EXPECT_EQ(ErrorOf("count: many\n"),
             "t.yaml:1:8: count: expected a whole number in [0, 10], got 'many'");
   EXPECT_EQ(ErrorOf("on: yes\n"), "t.yaml:1:5: on: expected true or false, got 'yes'");
