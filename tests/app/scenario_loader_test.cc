@@ -294,12 +294,24 @@ TEST(ScenarioLoaderTest, PathsAreAbsoluteWhateverTheWorkingDirectory) {
   const std::string dir = TestDir();
   std::filesystem::create_directories(dir + "/sub");
   std::ofstream(dir + "/sub/t.csv") << "t,x,y,z\n0,0,0,0\n";
-  std::ofstream(dir + "/sub/s.yaml") << "master: {source: recorded, recorded: {file: t.csv}}\n";
+  std::ofstream(dir + "/sub/t2.csv") << "t,x,y,z\n0,0,0,0.01\n";
+  std::ofstream(dir + "/sub/s.yaml")
+      << "master: {source: recorded, recorded: {file: t.csv}}\n"
+         "variants: [{name: other, set: [master.recorded.file=t2.csv]}]\n";
   WorkingDirectory cd(dir);
   const Scenario s = LoadScenario("sub/s.yaml");
   EXPECT_EQ(s.master.recorded_file, dir + "/sub/t.csv");
   EXPECT_TRUE(std::filesystem::path(s.robot.model).is_absolute());
   EXPECT_TRUE(std::filesystem::path(s.robot.urdf).is_absolute());
+  ASSERT_EQ(s.variants.size(), 1u);
+  EXPECT_EQ(s.variants[0].scenario->master.recorded_file, dir + "/sub/t2.csv");
+  // the resolved file names the variant's trace absolutely too, so it loads from elsewhere
+  std::filesystem::create_directories(dir + "/away");
+  std::ofstream(dir + "/away/resolved.yaml") << ResolvedYaml(s);
+  const Scenario back = LoadScenario(dir + "/away/resolved.yaml");
+  EXPECT_EQ(back.master.recorded_file, dir + "/sub/t.csv");
+  ASSERT_EQ(back.variants.size(), 1u);
+  EXPECT_EQ(back.variants[0].scenario->master.recorded_file, dir + "/sub/t2.csv");
 }
 
 TEST(ScenarioLoaderTest, EveryShippedScenarioRoundTripsAndValidates) {
