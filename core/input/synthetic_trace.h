@@ -17,11 +17,8 @@
 
 namespace teleop {
 
+/// The shape of a synthetic trace.
 enum class TraceKind { kHold, kLine, kCircle, kApproachAndPress };
-
-/// "hold", "line", "circle", "approach_and_press"; false if unknown.
-bool ParseTraceKind(const std::string& name, TraceKind* kind);
-const char* ToString(TraceKind kind);
 
 struct TremorParams {
   double amplitude_m{0.0};  ///< per axis: three sines of amplitude_m / 3 each [m] (0 = off)
