@@ -3,12 +3,32 @@ add_library(teleop_dynamixel_protocol STATIC hardware/dynamixel_protocol.cc)
 target_include_directories(teleop_dynamixel_protocol PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teleop_dynamixel_protocol PRIVATE teleop_warnings)
 
+# the version and the git commit the binary is built from (app/build_info.h): the script runs at
+# every build and rewrites build_info.cc only when its text changes, so a new commit is picked up
+# without re-running CMake and an unchanged one recompiles nothing
+find_package(Git QUIET)
+set(TELEOP_BUILD_INFO_CC ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc)
+add_custom_target(teleop_build_info_source
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DTEMPLATE=${CMAKE_CURRENT_SOURCE_DIR}/build_info.cc.in -DOUTPUT=${TELEOP_BUILD_INFO_CC}
+    -DVERSION=${PROJECT_VERSION} -DGIT_EXECUTABLE=${GIT_EXECUTABLE}
+    -P ${PROJECT_SOURCE_DIR}/cmake/write_build_info.cmake
+  BYPRODUCTS ${TELEOP_BUILD_INFO_CC}
+  COMMENT "Reading the git commit for app/build_info.h"
+  VERBATIM)
+add_library(teleop_build_info STATIC ${TELEOP_BUILD_INFO_CC})
+add_dependencies(teleop_build_info teleop_build_info_source)
+target_include_directories(teleop_build_info PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(teleop_build_info PRIVATE teleop_warnings)
+
 # teleop_app: everything with a file, a model format, a simulator or a command line.
 add_library(teleop_app STATIC
   cli/cli.cc
   cli/filter_command.cc
   cli/run_command.cc
   cli/seiko_command.cc
+  cli/report_exception.cc
+  cli/suggest.cc
   io/time_series_csv.cc
   sources/faulty_link.cc
   sources/recorded_trace.cc
@@ -42,7 +62,7 @@ add_library(teleop_app STATIC
 target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(teleop_app
-  PUBLIC teleop_core teleop_dynamixel_protocol mujoco::mujoco yaml-cpp
+  PUBLIC teleop_core teleop_dynamixel_protocol teleop_build_info mujoco::mujoco yaml-cpp
   PRIVATE ${urdfdom_LIBRARIES} CLI11::CLI11 Threads::Threads teleop_warnings)
 
 # rendering: OSMesa (software GL) for MuJoCo's off-screen buffer, ffmpeg for the video

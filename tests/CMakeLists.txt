@@ -76,6 +76,7 @@ add_executable(app_tests
   app/scene_test.cc
   app/seiko_ik_test.cc
   app/stylus_sources_test.cc
+  app/teleop_error_test.cc
   app/udp_stylus_test.cc
   app/udp_telemetry_test.cc
   app/urdf_chain_loader_test.cc

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "app/cli/cli.h"
+#include "app/cli/report_exception.h"
 #include "app/model/source_tree.h"
 #include "app/model/urdf_chain_loader.h"
 #include "app/sim/mujoco_handles.h"
@@ -77,12 +78,9 @@ int RunFk(const FkOptions& options, std::ostream& out, std::ostream& err) {
                   quat.w(), quat.x(), quat.y(), quat.z());
     out << line;
     return kExitOk;
-  } catch (const ModelError& e) {
-    err << "teleop fk: " << e.what() << "\n";
-  } catch (const MujocoLoadError& e) {
-    err << "teleop fk: " << e.what() << "\n";
+  } catch (...) {
+    return ReportException("teleop fk", err);
   }
-  return kExitBadInput;
 }
 
 }  // namespace teleop::app

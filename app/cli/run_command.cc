@@ -1,16 +1,12 @@
 #include "app/cli/run_command.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "app/cli/cli.h"
-#include "app/model/urdf_chain_loader.h"
-#include "app/render/osmesa_context.h"
-#include "app/report/atomic_file.h"
-#include "app/run/run_rig.h"
+#include "app/cli/report_exception.h"
 #include "app/run/scenario_runner.h"
 #include "app/scenario/scenario_loader.h"
-#include "app/sim/mujoco_handles.h"
-#include "app/sources/recorded_trace.h"
 
 namespace teleop::app {
 namespace {
@@ -18,10 +14,14 @@ namespace {
 constexpr const char* kDefaultTelemetryUrl = "udp://127.0.0.1:9870";
 
 void AddScenarioOptions(CLI::App* command, RunCommandOptions* options) {
-  command->add_option("scenario", options->scenario_path, "scenario YAML file")->required();
-  command->add_option("--set", options->set,
-                      "override a scenario value, e.g. --set haptics.stiffness_n_per_m=400 "
-                      "(repeatable)");
+  command->add_option("scenario", options->scenario_paths, "scenario YAML files, one or more")
+      ->required();
+  // one value per --set, so `--set a=1 b.yaml` leaves b.yaml a scenario
+  command
+      ->add_option("--set", options->set,
+                   "override a scenario value in every scenario, e.g. "
+                   "--set haptics.stiffness_n_per_m=400 (repeatable)")
+      ->allow_extra_args(false);
 }
 
 std::vector<std::string> Overrides(const RunCommandOptions& options) {
@@ -36,15 +36,23 @@ std::string Format(double value) {
   return text;
 }
 
+/// CLI11 check: a path option given as "" would silently mean "the default".
+std::string NotEmpty(const std::string& value) {
+  return value.empty() ? "expected a path, got an empty string" : "";
+}
+
 }  // namespace
 
 CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
   CLI::App* run = root->add_subcommand(
       "run",
-      "Run a scenario headless; writes log.csv, summary.json and scenario.resolved.yaml "
-      "to renders/<name>/");
+      "Run scenarios headless, one after the other, each into renders/<name>/ (log.csv, "
+      "summary.json, scenario.resolved.yaml, plots); the exit code is the worst run's");
   AddScenarioOptions(run, options);
-  run->add_option("--out", options->out_dir, "output directory (default renders/<name>)");
+  run->add_option("--out", options->out_dir,
+                  "output directory (default renders/<name>); with several scenarios each goes "
+                  "to DIR/<name>/")
+      ->check(NotEmpty);
   run->add_option("--backend", options->backend,
                   "sim or hardware (overrides robot.backend); hardware runs on the wall clock "
                   "and cannot --render")
@@ -62,70 +70,108 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
                   "one datagram every N ticks (default 10: 100 Hz at 1 kHz)")
       ->check(CLI::Range(1, 1000000));
   run->add_option("--record-trace", options->record_trace,
-                  "also write the stylus samples as a trace CSV (t, x, y, z, clutch, button2)");
+                  "also write the stylus samples as a trace CSV (t, x, y, z, clutch, button2); "
+                  "one scenario only")
+      ->check(NotEmpty);
   return run;
 }
 
 CLI::App* AddValidateCommand(CLI::App* root, RunCommandOptions* options) {
-  CLI::App* validate = root->add_subcommand("validate", "Load and check a scenario, run nothing");
+  CLI::App* validate = root->add_subcommand(
+      "validate", "Load and check scenarios as run would, run nothing; reports each file");
   AddScenarioOptions(validate, options);
   return validate;
 }
 
-int RunValidate(const RunCommandOptions& options, std::ostream& out, std::ostream& err) {
-  try {
-    const Scenario scenario = LoadScenario(options.scenario_path, Overrides(options));
-    out << options.scenario_path << ": ok (" << scenario.name << ", " << Format(scenario.duration_s)
-        << " s)\n";
-    return kExitOk;
-  } catch (const ScenarioError& e) {
-    err << "teleop validate: " << e.what() << "\n";
+namespace {
+
+/// One file's check: everything `run` would load and check before it starts, nothing written.
+/// Throws what loading throws.
+void ValidateFile(const std::string& path, const std::vector<std::string>& overrides,
+                  std::ostream& out) {
+  const Scenario scenario = LoadScenario(path, overrides);
+  out << path << ": ok (" << scenario.name << ", " << Format(scenario.duration_s) << " s)\n";
+}
+
+/// Runs one loaded scenario into `out_dir` ("" for renders/<name>); returns its ExitCode.
+int RunOne(const Scenario& scenario, const std::string& out_dir, const RunCommandOptions& options,
+           bool terminal, std::ostream& out) {
+  RunOptions run;
+  run.out_dir = out_dir;
+  run.progress = terminal && !options.quiet ? &out : nullptr;
+  run.trace_path = options.record_trace;
+  run.render = options.render;
+  run.plots = !options.no_plots;
+  run.telemetry_url = options.telemetry;
+  if (options.telemetry_given && run.telemetry_url.empty())
+    run.telemetry_url = kDefaultTelemetryUrl;
+  run.telemetry_every = options.telemetry_every;
+  const RunResult result = RunScenario(scenario, run);
+  out << scenario.name << ": " << Format(scenario.duration_s) << " s simulated at "
+      << Format(FigureValue(result.figures, "real_time_factor")) << "x real time -> "
+      << result.out_dir << "\n";
+  for (const ExpectationResult& e : result.expectations) {
+    out << (e.ok ? "  ok    " : "  FAIL  ") << e.expectation.metric << " = " << Format(e.value)
+        << "  (min " << Format(e.expectation.min) << ", max " << Format(e.expectation.max) << ")\n";
   }
-  return kExitBadInput;
+  return result.all_expectations_met ? kExitOk : kExitExpectationFailed;
+}
+
+}  // namespace
+
+int RunValidate(const RunCommandOptions& options, std::ostream& out, std::ostream& err) {
+  int worst = kExitOk;
+  for (const std::string& path : options.scenario_paths) {
+    try {
+      ValidateFile(path, Overrides(options), out);
+    } catch (...) {
+      worst = std::max<int>(worst, ReportException("teleop validate", err));
+    }
+  }
+  return worst;
 }
 
 int RunRun(const RunCommandOptions& options, bool terminal, std::ostream& out, std::ostream& err) {
-  try {
-    const Scenario scenario = LoadScenario(options.scenario_path, Overrides(options));
-    RunOptions run;
-    run.out_dir = options.out_dir;
-    run.progress = terminal && !options.quiet ? &out : nullptr;
-    run.trace_path = options.record_trace;
-    run.render = options.render;
-    run.plots = !options.no_plots;
-    run.telemetry_url = options.telemetry;
-    if (options.telemetry_given && run.telemetry_url.empty())
-      run.telemetry_url = kDefaultTelemetryUrl;
-    run.telemetry_every = options.telemetry_every;
-    const RunResult result = RunScenario(scenario, run);
-    out << scenario.name << ": " << Format(scenario.duration_s) << " s simulated at "
-        << Format(FigureValue(result.figures, "real_time_factor")) << "x real time -> "
-        << result.out_dir << "\n";
-    for (const ExpectationResult& e : result.expectations) {
-      out << (e.ok ? "  ok    " : "  FAIL  ") << e.expectation.metric << " = " << Format(e.value)
-          << "  (min " << Format(e.expectation.min) << ", max " << Format(e.expectation.max)
-          << ")\n";
+  constexpr const char* kCommand = "teleop run";
+  const std::vector<std::string>& paths = options.scenario_paths;
+  // every file is loaded and checked before the first run starts
+  std::vector<Scenario> scenarios;
+  int worst = kExitOk;
+  for (const std::string& path : paths) {
+    try {
+      scenarios.push_back(LoadScenario(path, Overrides(options)));
+    } catch (...) {
+      worst = std::max<int>(worst, ReportException(kCommand, err));
     }
-    return result.all_expectations_met ? kExitOk : kExitExpectationFailed;
-  } catch (const ScenarioError& e) {
-    err << "teleop run: " << e.what() << "\n";
-  } catch (const TraceError& e) {
-    err << "teleop run: " << e.what() << "\n";
-  } catch (const ModelError& e) {
-    err << "teleop run: " << e.what() << "\n";
-  } catch (const MujocoLoadError& e) {
-    err << "teleop run: " << e.what() << "\n";
-  } catch (const DeviceError& e) {
-    err << "teleop run: " << e.what() << "\n";
-    return kExitDeviceError;
-  } catch (const OutputError& e) {
-    err << "teleop run: " << e.what() << "\n";
-    return kExitDeviceError;
-  } catch (const RenderError& e) {
-    err << "teleop run: " << e.what() << "\n";
-    return kExitDeviceError;
   }
-  return kExitBadInput;
+  if (worst != kExitOk) return worst;
+  if (paths.size() > 1 && !options.record_trace.empty()) {
+    err << kCommand << ": --record-trace: records one scenario, " << paths.size()
+        << " were given\n";
+    return kExitBadInput;
+  }
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (scenarios[i].name != scenarios[j].name) continue;
+      err << kCommand << ": " << paths[j] << " and " << paths[i] << " are both named '"
+          << scenarios[i].name << "'; their outputs would go to one folder\n";
+      return kExitBadInput;
+    }
+  }
+  for (const Scenario& scenario : scenarios) {
+    const std::string out_dir = paths.size() > 1 && !options.out_dir.empty()
+                                    ? options.out_dir + "/" + scenario.name
+                                    : options.out_dir;
+    int code;
+    try {
+      code = RunOne(scenario, out_dir, options, terminal, out);
+    } catch (...) {
+      code = ReportException(kCommand, err);
+    }
+    worst = std::max(worst, code);
+    if (code == kExitInterrupted) break;
+  }
+  return worst;
 }
 
 }  // namespace teleop::app

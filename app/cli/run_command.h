@@ -1,5 +1,5 @@
 #pragma once
-/// `teleop run SCENARIO` and `teleop validate SCENARIO`.
+/// `teleop run SCENARIO...` and `teleop validate SCENARIO...`.
 
 #include <CLI/CLI.hpp>
 #include <ostream>
@@ -9,9 +9,9 @@
 namespace teleop::app {
 
 struct RunCommandOptions {
-  std::string scenario_path;
-  std::string out_dir;
-  std::string backend;           ///< "" keeps the scenario's robot.backend
+  std::vector<std::string> scenario_paths;  ///< one or more scenario files, in order
+  std::string out_dir;  ///< one scenario: its output folder; several: the parent of <name>/
+  std::string backend;  ///< "" keeps the scenario's robot.backend
   std::vector<std::string> set;  ///< --set key=value, in order
   bool quiet{false};
   bool render{false};           ///< --render
@@ -25,10 +25,15 @@ struct RunCommandOptions {
 CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options);
 CLI::App* AddValidateCommand(CLI::App* root, RunCommandOptions* options);
 
-/// Runs the scenario; prints where the outputs went and each expectation. Returns an ExitCode:
-/// 1 if an expectation failed, 2 for bad input, 3 for a device or I/O failure.
+/// Runs the scenarios one after the other; prints for each where its outputs went and each
+/// expectation. All files are loaded first: if any is bad, each bad one is reported and nothing
+/// runs (kExitBadInput). Each scenario goes to --out (one file), to --out/<name>/ (several), or to
+/// renders/<name>/ (no --out); two scenarios of one name are refused. Returns the worst (highest)
+/// ExitCode of the runs: 1 if an expectation failed, 2 for bad input, 3 for a device or I/O
+/// failure; a run that ends with kExitInterrupted stops the rest.
 int RunRun(const RunCommandOptions& options, bool terminal, std::ostream& out, std::ostream& err);
-/// Loads and checks only. Returns kExitOk or kExitBadInput.
+/// Loads and checks every file, reporting each ("PATH: ok (...)" on `out`, or its error on `err`),
+/// runs nothing. Returns kExitOk if all are good, else the worst exit code (kExitBadInput).
 int RunValidate(const RunCommandOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace teleop::app

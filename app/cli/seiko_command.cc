@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "app/cli/cli.h"
+#include "app/cli/report_exception.h"
 #include "app/model/source_tree.h"
 #include "app/model/urdf_chain_loader.h"
 #include "core/ik/seiko_ik.h"
@@ -102,9 +103,8 @@ int RunSeiko(const SeikoOptions& options, std::ostream& out, std::ostream& err) 
       return kExitExpectationFailed;
     }
     return kExitOk;
-  } catch (const ModelError& e) {
-    err << "teleop seiko: " << e.what() << "\n";
-    return kExitBadInput;
+  } catch (...) {
+    return ReportException("teleop seiko", err);
   }
 }
 

@@ -3,13 +3,13 @@
 /// reports a fault it cannot recover from. `teleop` turns it into exit code 3; the message names
 /// the device (port path, servo ID, UDP address) and what went wrong.
 
-#include <stdexcept>
+#include "app/teleop_error.h"
 
 namespace teleop::app {
 
-class DeviceError : public std::runtime_error {
+class DeviceError : public DeviceIoError {
  public:
-  using std::runtime_error::runtime_error;
+  using DeviceIoError::DeviceIoError;
 };
 
 }  // namespace teleop::app

@@ -9,15 +9,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "app/teleop_error.h"
 #include "core/kinematics/serial_chain.h"
 
 namespace teleop::app {
 
 /// A URDF that cannot be read or does not describe the expected chain. The message names the
 /// file and, where it applies, the link or joint.
-class ModelError : public std::runtime_error {
+class ModelError : public BadInputError {
  public:
-  using std::runtime_error::runtime_error;
+  using BadInputError::BadInputError;
 };
 
 /// Throws ModelError.

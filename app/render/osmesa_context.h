@@ -3,15 +3,16 @@
 /// needs a current context before mjr_makeContext; it then renders into its own off-screen
 /// framebuffer, so the OSMesa buffer itself can stay small. Create, use and destroy on one thread.
 
-#include <stdexcept>
 #include <vector>
+
+#include "app/teleop_error.h"
 
 namespace teleop::app {
 
 /// Rendering could not be set up or failed; the message says what (exit code 3).
-class RenderError : public std::runtime_error {
+class RenderError : public DeviceIoError {
  public:
-  using std::runtime_error::runtime_error;
+  using DeviceIoError::DeviceIoError;
 };
 
 class OsMesaContext {

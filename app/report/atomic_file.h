@@ -7,12 +7,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "app/teleop_error.h"
+
 namespace teleop::app {
 
 /// Creating, writing or renaming an output file failed; the message names the file.
-class OutputError : public std::runtime_error {
+class OutputError : public DeviceIoError {
  public:
-  using std::runtime_error::runtime_error;
+  using DeviceIoError::DeviceIoError;
 };
 
 class AtomicFile {

@@ -23,6 +23,8 @@
 #include <utility>
 #include <vector>
 
+#include "app/teleop_error.h"
+
 namespace teleop::app {
 
 /// The YAML names of an enum's values (a choice key such as ik.solver): each value once, in the
@@ -40,9 +42,9 @@ const char* EnumName(E value, const EnumNames<E>& names) {
 }
 
 /// Bad scenario input. what() is the complete message ("file:line:col: key: expected ...").
-class ScenarioError : public std::runtime_error {
+class ScenarioError : public BadInputError {
  public:
-  using std::runtime_error::runtime_error;
+  using BadInputError::BadInputError;
 };
 
 /// An allowed interval for a number; open or closed at either end.

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "app/teleop_error.h"
+
 namespace teleop::app {
 
 struct MjModelDeleter {
@@ -19,9 +21,9 @@ using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
 using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
 /// An MJCF that MuJoCo refuses; the message names the file and carries MuJoCo's own text.
-class MujocoLoadError : public std::runtime_error {
+class MujocoLoadError : public BadInputError {
  public:
-  using std::runtime_error::runtime_error;
+  using BadInputError::BadInputError;
 };
 
 /// Loads and compiles an MJCF file. Throws MujocoLoadError.

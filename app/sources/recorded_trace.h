@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "app/teleop_error.h"
 #include "core/kinematics/touch_kinematics.h"
 #include "core/stylus_source.h"
 
@@ -39,9 +40,9 @@ class RecordedTrace final : public StylusSource {
 };
 
 /// A recording that cannot be used; what() is "PATH:LINE: what is wrong".
-class TraceError : public std::runtime_error {
+class TraceError : public BadInputError {
  public:
-  using std::runtime_error::runtime_error;
+  using BadInputError::BadInputError;
 };
 
 }  // namespace teleop::app

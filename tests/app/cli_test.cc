@@ -1,18 +1,26 @@
 // `teleop` run in-process: output format, usage errors and exit codes.
 #include "app/cli/cli.h"
 
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "app/build_info.h"
+#include "app/cli/suggest.h"
 #include "app/model/source_tree.h"
 #include "app/model/urdf_chain_loader.h"
 #include "core/dynamics/gravity.h"
 #include "core/dynamics/static_derivatives.h"
 #include "tests/support/run_cli.h"
+#include "tests/support/temp_file.h"
 
 namespace teleop::app {
 namespace {
@@ -90,6 +98,109 @@ TEST(CliTest, HelpExitsZero) {
   EXPECT_NE(r.out.find("ee_gripper_link"), std::string::npos);
 }
 
+/// Runs `command` in the source tree; its exit status.
+int Shell(const std::string& command) {
+  return std::system(("cd '" + SourceTreeRoot() + "' && " + command + " >/dev/null 2>&1").c_str());
+}
+
+TEST(CliTest, VersionNamesTheProjectVersionAndTheCommitBuiltFrom) {
+  const CliResult r = RunTeleop({"--version"});
+  EXPECT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_EQ(r.out, std::string("teleop ") + BuildVersion() + " (commit " + BuildCommit() + ")\n");
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  // the version is the one project() declares
+  std::ifstream cmake(SourceTreeRoot() + "/CMakeLists.txt");
+  const std::string text((std::istreambuf_iterator<char>(cmake)), {});
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(text, match, std::regex(R"(project\(\w+ VERSION ([0-9.]+))")));
+  EXPECT_EQ(BuildVersion(), match[1].str());
+  // the commit: a full hash this repository has (maybe with local edits), or unknown without git
+  const std::string commit = BuildCommit();
+  if (Shell("git rev-parse --show-toplevel") != 0) {
+    EXPECT_EQ(commit, "unknown");
+  } else {
+    ASSERT_TRUE(std::regex_match(commit, std::regex("[0-9a-f]{40}(-dirty)?"))) << commit;
+    EXPECT_EQ(Shell("git cat-file -e " + commit.substr(0, 40) + "^{commit}"), 0) << commit;
+  }
+}
+
+TEST(CliTest, AnUnknownCommandOrOptionSuggestsTheNearest) {
+  const std::string scenario = SourceTreeRoot() + "/scenarios/free_motion.yaml";
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"rnu", scenario},
+       "teleop: unknown command 'rnu'; did you mean 'run'?\n"
+       "Run 'teleop --help' for the commands.\n"},
+      {{"validte", scenario},
+       "teleop: unknown command 'validte'; did you mean 'validate'?\n"
+       "Run 'teleop --help' for the commands.\n"},
+      {{"frobnicate"},
+       "teleop: unknown command 'frobnicate'\nRun 'teleop --help' for the commands.\n"},
+      {{"--verison"},
+       "teleop: unknown option '--verison'; did you mean '--version'?\n"
+       "Run 'teleop --help' for usage.\n"},
+      {{"run", scenario, "--outt", "x"},
+       "teleop run: unknown option '--outt'; did you mean '--out'?\n"
+       "Run 'teleop run --help' for usage.\n"},
+      {{"validate", "--sett=duration_s=1", scenario},
+       "teleop validate: unknown option '--sett'; did you mean '--set'?\n"
+       "Run 'teleop validate --help' for usage.\n"},
+      {{"run", scenario, "--no-plot"},
+       "teleop run: unknown option '--no-plot'; did you mean '--no-plots'?\n"
+       "Run 'teleop run --help' for usage.\n"},
+      {{"run", scenario, "-x"},
+       "teleop run: unknown option '-x'\nRun 'teleop run --help' for usage.\n"},
+  };
+  for (const auto& [args, message] : cases) {
+    const CliResult r = RunTeleop(args);
+    EXPECT_EQ(r.code, kExitBadInput) << ::testing::PrintToString(args);
+    EXPECT_EQ(r.err, message) << ::testing::PrintToString(args);
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
+TEST(CliTest, AMissingCommandOrScenarioPointsToTheHelp) {
+  CliResult r = RunTeleop({});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err,
+            "teleop: a command is required (fk, filter, run, seiko, validate)\n"
+            "Run 'teleop --help' for usage.\n");
+  for (const char* command : {"run", "validate"}) {
+    r = RunTeleop({command});
+    EXPECT_EQ(r.code, kExitBadInput);
+    EXPECT_EQ(r.err, std::string("teleop ") + command + ": scenario is required\nRun 'teleop " +
+                         command + " --help' for usage.\n");
+  }
+  r = RunTeleop({"run", "--help"});
+  EXPECT_EQ(r.code, kExitOk);
+  EXPECT_NE(r.out.find("scenario TEXT ... REQUIRED"), std::string::npos) << r.out;
+}
+
+TEST(SuggestTest, EditDistanceCountsEditsAndAdjacentSwaps) {
+  EXPECT_EQ(EditDistance("", ""), 0u);
+  EXPECT_EQ(EditDistance("run", "run"), 0u);
+  EXPECT_EQ(EditDistance("", "abc"), 3u);
+  EXPECT_EQ(EditDistance("rnu", "run"), 1u);         // one swap
+  EXPECT_EQ(EditDistance("--outt", "--out"), 1u);    // one deletion
+  EXPECT_EQ(EditDistance("kitten", "sitting"), 3u);  // two substitutions, one insertion
+  EXPECT_EQ(EditDistance("ca", "abc"), 3u);  // optimal string alignment: no edit of a swapped pair
+  EXPECT_EQ(EditDistance("abc", "ca"), 3u);
+}
+
+TEST(SuggestTest, NearestNameOnlyWhenCloseEnough) {
+  const std::vector<std::string> commands = {"fk", "filter", "run", "seiko", "validate"};
+  EXPECT_EQ(NearestName("rnu", commands), "run");
+  EXPECT_EQ(NearestName("rn", commands), "run");
+  EXPECT_EQ(NearestName("fitler", commands), "filter");
+  EXPECT_EQ(NearestName("seik", commands), "seiko");
+  EXPECT_EQ(NearestName("run", commands), "");  // a known name is no typo
+  EXPECT_EQ(NearestName("x", commands), "");
+  EXPECT_EQ(NearestName("fx", commands), "");  // half of a short name changed is another word
+  EXPECT_EQ(NearestName("frobnicate", commands), "");
+  EXPECT_EQ(NearestName("--telemetry-evry", {"--telemetry", "--telemetry-every"}),
+            "--telemetry-every");
+  EXPECT_EQ(NearestName("ab", {"abc", "abd"}), "abc");  // a tie: the first
+}
+
 }  // namespace
 }  // namespace teleop::app
 
@@ -111,7 +222,7 @@ TEST(CliRunTest, ValidateAcceptsTheShippedScenariosAndRejectsBadOnes) {
 
 TEST(CliRunTest, RunExitCodes) {
   const std::string scenario = SourceTreeRoot() + "/scenarios/free_motion.yaml";
-  const std::string out = ::testing::TempDir() + "/cli_run";
+  const std::string out = testing::TestTempDir() + "/out";
   // expectations met: 0, and the output directory is named
   CliResult r = RunTeleop({"run", scenario, "--out", out, "--quiet", "--set", "duration_s=0.5"});
   EXPECT_TRUE(std::ifstream(out + "/plots/force.png").good());
@@ -122,12 +233,122 @@ TEST(CliRunTest, RunExitCodes) {
                  "expect.feedback.max_force_n.min=1"});
   EXPECT_EQ(r.code, kExitExpectationFailed);
   EXPECT_NE(r.out.find("FAIL  feedback.max_force_n"), std::string::npos) << r.out;
-  // bad input: 2; a device that is not there: 3
+  // bad input: 2; a device that is not there (a port in this test's own folder): 3
   EXPECT_EQ(RunTeleop({"run", scenario, "--set", "rates.haptic_hz=abc"}).code, kExitBadInput);
-  r = RunTeleop({"run", scenario, "--out", out, "--backend", "hardware"});
+  const std::string port = testing::TestTempDir() + "/ttyDXL";
+  r = RunTeleop(
+      {"run", scenario, "--out", out, "--backend", "hardware", "--set", "robot.port=" + port});
   EXPECT_EQ(r.code, kExitDeviceError);
-  EXPECT_NE(r.err.find("/dev/ttyDXL"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(port), std::string::npos) << r.err;
   EXPECT_EQ(RunTeleop({"run", scenario, "--backend", "warp"}).code, kExitBadInput);
+}
+
+TEST(CliRunTest, AnEmptyPathOptionIsAnError) {
+  const std::string scenario = SourceTreeRoot() + "/scenarios/free_motion.yaml";
+  CliResult r = RunTeleop({"run", scenario, "--out", "", "--set", "duration_s=0.1"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err,
+            "teleop run: --out: expected a path, got an empty string\n"
+            "Run 'teleop run --help' for usage.\n");
+  r = RunTeleop({"run", scenario, "--out", testing::TestTempDir() + "/out", "--record-trace", "",
+                 "--set", "duration_s=0.1"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("--record-trace: expected a path"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(testing::TestTempDir() + "/out"));
+}
+
+TEST(CliRunTest, ValidateChecksEveryFileAndReportsEach) {
+  const std::string free_motion = SourceTreeRoot() + "/scenarios/free_motion.yaml";
+  const std::string box_press = SourceTreeRoot() + "/scenarios/box_press.yaml";
+  const std::string bad = testing::WriteTempFile("bad.yaml", "name: [x\n");
+  const std::string missing = testing::TestTempDir() + "/missing.yaml";
+  CliResult r = RunTeleop({"validate", free_motion, bad, box_press, missing});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.out,
+            free_motion + ": ok (free_motion, 8 s)\n" + box_press + ": ok (box_press, 8.5 s)\n");
+  // one line each, in order (the loader may print the path normalised: match the file names)
+  const std::size_t first = r.err.find("bad.yaml:");
+  const std::size_t second = r.err.find("missing.yaml:");
+  EXPECT_EQ(r.err.rfind("teleop validate: ", 0), 0u) << r.err;
+  EXPECT_NE(first, std::string::npos) << r.err;
+  EXPECT_NE(second, std::string::npos) << r.err;
+  EXPECT_LT(first, second) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;
+  r = RunTeleop({"validate", free_motion, "--set", "duration_s=1", box_press});  // one value each
+  EXPECT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_EQ(r.out,
+            free_motion + ": ok (free_motion, 1 s)\n" + box_press + ": ok (box_press, 1 s)\n");
+}
+
+constexpr const char* kShortRun = "duration_s: 0.2\n";
+
+TEST(CliRunTest, SeveralScenariosRunEachIntoItsFolderAndExitWithTheWorst) {
+  const std::string alpha =
+      testing::WriteTempFile("alpha.yaml", std::string("name: alpha\n") + kShortRun);
+  const std::string beta = testing::WriteTempFile(
+      "beta.yaml", std::string("name: beta\n") + kShortRun +
+                       "expect: {feedback.max_force_n: {min: 1}}\n");  // free motion: fails
+  const std::string port = testing::TestTempDir() + "/ttyDXL";         // nothing there
+  const std::string gamma = testing::WriteTempFile(
+      "gamma.yaml", std::string("name: gamma\n") + kShortRun +
+                        "robot: {backend: hardware, port: '" + port + "'}\n");
+  const std::string out = testing::TestTempDir() + "/out";
+  // an expectation fails (1) and a device is missing (3): 3, and the runs after it still run
+  CliResult r = RunTeleop({"run", beta, gamma, alpha, "--out", out, "--quiet", "--no-plots"});
+  EXPECT_EQ(r.code, kExitDeviceError) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out + "/alpha/summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/beta/summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/gamma/summary.json"));
+  EXPECT_NE(r.out.find("-> " + out + "/alpha\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAIL  feedback.max_force_n"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("teleop run: serial port " + port), std::string::npos) << r.err;
+  // 0 and 1: 1
+  EXPECT_EQ(RunTeleop({"run", alpha, beta, "--out", out, "--quiet", "--no-plots"}).code,
+            kExitExpectationFailed);
+  // one scenario: --out is its own folder
+  r = RunTeleop({"run", alpha, "--out", out + "/one", "--quiet", "--no-plots"});
+  EXPECT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out + "/one/summary.json"));
+}
+
+TEST(CliRunTest, SeveralScenariosAreAllCheckedBeforeAnyRuns) {
+  const std::string alpha =
+      testing::WriteTempFile("alpha.yaml", std::string("name: alpha\n") + kShortRun);
+  const std::string other =
+      testing::WriteTempFile("other.yaml", std::string("name: alpha\n") + kShortRun);
+  const std::string bad = testing::WriteTempFile("bad.yaml", "name: [x\n");
+  const std::string out = testing::TestTempDir() + "/out";
+  CliResult r = RunTeleop({"run", alpha, bad, "--out", out, "--quiet"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err.rfind("teleop run: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("bad.yaml:"), std::string::npos) << r.err;
+  r = RunTeleop({"run", alpha, other, "--out", out, "--quiet"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err, "teleop run: " + alpha + " and " + other +
+                       " are both named 'alpha'; their outputs would go to one folder\n");
+  r = RunTeleop({"run", alpha, bad, "--out", out, "--quiet", "--record-trace", out + "/t.csv"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  r = RunTeleop({"run", alpha, SourceTreeRoot() + "/scenarios/free_motion.yaml", "--out", out,
+                 "--quiet", "--record-trace", out + "/t.csv"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err, "teleop run: --record-trace: records one scenario, 2 were given\n");
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(CliRunTest, ATestCannotRunTheRealArm) {
+  // the default robot.port is the U2D2's /dev/ttyDXL: RunTeleop refuses before anything opens
+  static const std::string scenario = SourceTreeRoot() + "/scenarios/free_motion.yaml";
+  EXPECT_NONFATAL_FAILURE(RunTeleop({"run", scenario, "--backend", "hardware"}),
+                          "would open the real device /dev/ttyDXL");
+  EXPECT_NONFATAL_FAILURE(RunTeleop({"run", scenario, "--set", "robot.backend=hardware", "--set",
+                                     "robot.port=/dev/ttyUSB0"}),
+                          "/dev/ttyUSB0");
+  EXPECT_EQ(testing::RealDevicePort({"run", scenario, "--backend", "hardware", "--set",
+                                     "robot.port=" + testing::TestTempDir() + "/ttyDXL"}),
+            "");
+  EXPECT_EQ(testing::RealDevicePort({"run", scenario, "--set", "robot.port=/dev/ttyUSB0"}), "");
+  EXPECT_EQ(testing::RealDevicePort({"validate", scenario, "--backend", "hardware"}), "");
 }
 
 }  // namespace
@@ -187,7 +408,7 @@ TEST(CliRunTest, TouchWithoutOpenHapticsSaysHowToGetIt) {
   GTEST_SKIP() << "this build has OpenHaptics; touch_tests covers the backend";
 #else
   const std::string scenario = SourceTreeRoot() + "/scenarios/free_motion.yaml";
-  const CliResult r = RunTeleop({"run", scenario, "--out", ::testing::TempDir() + "/cli_touch",
+  const CliResult r = RunTeleop({"run", scenario, "--out", testing::TestTempDir() + "/out",
                                  "--quiet", "--set", "master.source=touch"});
   EXPECT_EQ(r.code, kExitDeviceError);
   EXPECT_EQ(r.err,

@@ -16,6 +16,7 @@
 #include "app/hardware/serial_port.h"
 #include "tests/support/allocation_counter.h"
 #include "tests/support/dynamixel_emulator.h"
+#include "tests/support/temp_file.h"
 
 namespace teleop::app {
 namespace {
@@ -53,14 +54,15 @@ std::string MessageOf(const std::function<void()>& f) {
 }
 
 TEST(SerialPort, AMissingOrWrongDeviceIsADeviceErrorNamingThePath) {
-  const std::string missing = MessageOf([] { SerialPort port("/nonexistent/ttyDXL"); });
-  EXPECT_NE(missing.find("/nonexistent/ttyDXL"), std::string::npos) << missing;
+  const std::string path = testing::TestTempDir() + "/ttyDXL";  // nothing is there
+  const std::string missing = MessageOf([&] { SerialPort port(path); });
+  EXPECT_NE(missing.find(path), std::string::npos) << missing;
   EXPECT_NE(missing.find("cannot open"), std::string::npos) << missing;
   const std::string file = ::testing::TempDir() + "/not_a_tty";
   std::ofstream(file) << "x";
   const std::string not_tty = MessageOf([&] { SerialPort port(file); });
   EXPECT_NE(not_tty.find(file + ": not a serial device"), std::string::npos) << not_tty;
-  EXPECT_THROW(SerialPort("/dev/null", 1234567), std::invalid_argument);
+  EXPECT_THROW(SerialPort(path, 1234567), std::invalid_argument);  // before it opens anything
   EXPECT_TRUE(SerialPort::IsSupportedBaud(1000000));
   EXPECT_TRUE(SerialPort::IsSupportedBaud(57600));
   EXPECT_FALSE(SerialPort::IsSupportedBaud(4500000));

@@ -16,6 +16,7 @@
 #include "core/command/time_profile.h"
 #include "tests/support/allocation_counter.h"
 #include "tests/support/dynamixel_emulator.h"
+#include "tests/support/temp_file.h"
 
 namespace teleop::app {
 namespace {
@@ -147,10 +148,10 @@ TEST_F(DynamixelRobotTest, OldFirmwareAndAMissingPortAreDeviceErrors) {
   EXPECT_NE(error.find("servo ID 1 (waist): firmware version 41 has no time-based profile"),
             std::string::npos)
       << error;
-  config.port = "/nonexistent/ttyDXL";
+  config.port = testing::TestTempDir() + "/ttyDXL";  // nothing is there
   DynamixelRobot missing(chain_, config);
   const std::string path = ConfigureError(&missing);
-  EXPECT_NE(path.find("/nonexistent/ttyDXL"), std::string::npos) << path;
+  EXPECT_NE(path.find(config.port), std::string::npos) << path;
 }
 
 TEST_F(DynamixelRobotTest, ConfiguringAnArmThatIsSetUpKeepsItsTorque) {

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -133,11 +132,12 @@ TEST(DynamixelRunTest, TheRealArmTakesItsServoModelFromTheMjcf) {
 
 TEST(DynamixelRunTest, AMissingPortExitsThreeNamingThePath) {
   const std::string scenario = testing::WriteTempFile("dxl_missing.yaml", kScenario);
+  const std::string port = testing::TestTempDir() + "/ttyUSB7";  // nothing is there
   const testing::CliResult r =
       RunTeleop({"run", scenario, "--out", ::testing::TempDir() + "/dxl_missing", "--quiet",
-                 "--backend", "hardware", "--set", "robot.port=/nonexistent/ttyUSB7"});
+                 "--backend", "hardware", "--set", "robot.port=" + port});
   EXPECT_EQ(r.code, kExitDeviceError);
-  EXPECT_NE(r.err.find("/nonexistent/ttyUSB7"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(port), std::string::npos) << r.err;
 }
 
 TEST(DynamixelRunTest, AServoLostMidRunStopsItWithTheServoNamed) {
@@ -159,8 +159,10 @@ TEST(DynamixelRunTest, AServoLostMidRunStopsItWithTheServoNamed) {
 
 TEST(DynamixelRunTest, RenderingNeedsTheSimulation) {
   const std::string scenario = testing::WriteTempFile("dxl_render.yaml", kScenario);
+  // a port in this test's own folder: were the check ever late, nothing real would be opened
   testing::CliResult r = RunTeleop({"run", scenario, "--out", ::testing::TempDir() + "/dxl_render",
-                                    "--render", "--backend", "hardware"});
+                                    "--render", "--backend", "hardware", "--set",
+                                    "robot.port=" + testing::TestTempDir() + "/tty"});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_NE(r.err.find("--render: rendering needs the simulation"), std::string::npos) << r.err;
   r = RunTeleop(

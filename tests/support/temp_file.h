@@ -10,8 +10,8 @@
 
 namespace teleop::testing {
 
-/// Returns the path of the written file: <gtest TempDir>/<suite>.<test>/<name>.
-inline std::string WriteTempFile(const std::string& name, const std::string& text) {
+/// The running test's own directory, <gtest TempDir>/teleop/<suite>.<test>, created if missing.
+inline std::string TestTempDir() {
   std::string dir = ::testing::TempDir() + "/teleop";
   if (const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info()) {
     dir += std::string("/") + test->test_suite_name() + "." + test->name();
@@ -20,7 +20,12 @@ inline std::string WriteTempFile(const std::string& name, const std::string& tex
     if (c == '<' || c == '>' || c == ' ') c = '_';  // typed and parameterised test names
   }
   std::filesystem::create_directories(dir);
-  const std::string path = dir + "/" + name;
+  return dir;
+}
+
+/// Returns the path of the written file: TestTempDir()/<name>.
+inline std::string WriteTempFile(const std::string& name, const std::string& text) {
+  const std::string path = TestTempDir() + "/" + name;
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }
