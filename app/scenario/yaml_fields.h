@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "app/scenario/key_origin.h"
+#include "app/teleop_error.h"
 
 namespace teleop::app {
 
@@ -45,9 +46,9 @@ const char* EnumName(E value, const EnumNames<E>& names) {
 }
 
 /// Bad scenario input. what() is the complete message ("file:line:col: key: expected ...").
-class ScenarioError : public std::runtime_error {
+class ScenarioError : public BadInputError {
  public:
-  using std::runtime_error::runtime_error;
+  using BadInputError::BadInputError;
 };
 
 /// An allowed interval for a number; open or closed at either end.
