@@ -27,10 +27,14 @@ add_library(teleop_app STATIC
   report/plots.cc
   report/udp_telemetry.cc
   run/run_metrics.cc
-  run/run_rig.cc
+  run/figure_catalog.cc
+  run/interrupt.cc
+  run/rig_model.cc
   run/scenario_runner.cc
   run/seiko_metrics.cc
+  run/session.cc
   run/tick_log.cc
+  run/tick_sinks.cc
   run/wall_clock_pacer.cc
   scenario/scenario_loader.cc
   scenario/yaml_fields.cc

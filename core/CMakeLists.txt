@@ -11,6 +11,7 @@ add_library(teleop_core STATIC
   haptics/passivity_observer.cc
   haptics/virtual_coupling.cc
   ik/damped_least_squares.cc
+  ik/pipeline_ik.cc
   ik/seiko_contact_switch.cc
   ik/seiko_ik.cc
   ik/qp/dense_qp.cc

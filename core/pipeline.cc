@@ -46,6 +46,27 @@ VirtualCouplingParams WithMapping(VirtualCouplingParams params, const FrameMappi
   return params;
 }
 
+// the configured IK stage, after the whole configuration has been checked
+std::unique_ptr<PipelineIk> MakePipelineIk(const PipelineConfig& config, const SerialChain& chain) {
+  if (const std::string error = config.Validate(); !error.empty()) {
+    throw std::invalid_argument("PipelineConfig: " + error);
+  }
+  switch (config.ik_solver) {
+    case IkSolverKind::kSeiko:
+      return std::make_unique<SeikoPipelineIk>(chain, config.seiko, config.seiko_contact,
+                                               config.gravity_B);
+    case IkSolverKind::kResolvedRate:
+      break;
+  }
+  ResolvedRateStageParams params;
+  params.ik = config.ik;
+  params.feedback = config.ik_feedback;
+  params.position_only = config.position_only;
+  params.gravity_compensation = config.gravity_compensation;
+  params.gravity_B = config.gravity_B;
+  return std::make_unique<ResolvedRatePipelineIk>(chain, params);
+}
+
 }  // namespace
 
 std::string PipelineConfig::Validate() const {
@@ -75,31 +96,14 @@ TeleopPipeline::TeleopPipeline(const PipelineConfig& config, const SerialChain& 
       chain_(chain),
       filter_(config.filter),
       mapping_(config.mapping),
-      ik_(chain, config.ik),
-      seiko_(chain, config.seiko),
-      seiko_contact_(config.seiko_contact),
+      ik_(MakePipelineIk(config, chain)),
       stream_(WithChainLimits(config.command, chain)),
       coupling_expected_(WithMapping(config.coupling, config.mapping)),
       coupling_raw_(WithMapping(config.coupling, config.mapping)),
-      passivity_(config.passivity) {
-  if (const std::string error = config_.Validate(); !error.empty()) {
-    throw std::invalid_argument("PipelineConfig: " + error);
-  }
-}
-
-JointVector TeleopPipeline::ServoFeedForward(const JointVector& q,
-                                             const JointVector& qdot) const noexcept {
-  JointVector torque = JointVector::Zero();
-  if (config_.gravity_compensation) torque += GravityTorques(chain_, q, config_.gravity_B);
-  if (config_.velocity_compensation)
-    torque += config_.servo_damping_n_m_s_per_rad.cwiseProduct(qdot);
-  return (torque.array() / config_.servo_stiffness_n_m_per_rad.array()).matrix();
-}
+      passivity_(config.passivity) {}
 
 JointVector TeleopPipeline::Goal() const noexcept {
-  if (config_.ik_solver != IkSolverKind::kSeiko) return q_ik_ + ServoFeedForward(q_ik_, qdot_ik_);
-  // SEIKO: θ_cmd = q_d + K⁻¹·τ_d, plus the damping term when asked for
-  JointVector torque = seiko_tau_;
+  JointVector torque = ik_->FeedForwardTorque(q_ik_);
   if (config_.velocity_compensation)
     torque += config_.servo_damping_n_m_s_per_rad.cwiseProduct(qdot_ik_);
   return q_ik_ + (torque.array() / config_.servo_stiffness_n_m_per_rad.array()).matrix();
@@ -110,9 +114,7 @@ void TeleopPipeline::Reset(double t_s, const RobotState& robot) noexcept {
   // project a joint resting past its stop into the range
   q_ik_ = q_ik_.cwiseMax(chain_.lower_limits()).cwiseMin(chain_.upper_limits());
   qdot_ik_.setZero();
-  seiko_.Reset(q_ik_);
-  seiko_contact_.Reset();
-  seiko_tau_ = GravityTorques(chain_, q_ik_, config_.gravity_B);
+  ik_->Reset(q_ik_);
   stream_.Reset(t_s, Goal());
   filter_.Reset();
   coupling_expected_.Reset();
@@ -187,38 +189,23 @@ Status TeleopPipeline::Step(double t_s, const StylusSample& sample, const RobotS
   out->ik_status = Status::Ok();
   if (out->fresh && dt_s > 0.0) {
     JointVector q_next = q_ik_;
-    if (config_.ik_solver == IkSolverKind::kSeiko) {
-      seiko_contact_.Update(dt_s, robot, X_target_.translation(), seiko_.lambda_C().z(),
-                            &out->seiko_contact);
-      out->ik_status = seiko_.Step(X_target_, out->seiko_contact, &out->seiko);
-      q_next = out->seiko.q_d;
-      if (out->ik_status.ok()) seiko_tau_ = out->seiko.tau_d;
-    } else {
-      IkProblem problem;
-      problem.dt_s = dt_s;
-      problem.q = q_ik_;
-      problem.X_BE_target = X_target_;
-      problem.position_only = config_.position_only;
-      // the stylus velocity is the target's feed-forward, unless the target is held or clamped
-      if (!sample.clutch && out->mapping_status.ok()) {
-        problem.V_BE_feedforward.head<3>() = mapping_.VelocityToRobot(v_filtered_);
-      }
-      if (config_.ik_feedback == IkFeedback::kMeasured) {
-        problem.X_BE_measured = robot.X_BE;
-        problem.error_from_measured = true;
-      }
-      out->ik_status = ik_.Solve(problem, &q_next);
+    PipelineIkInput input;
+    input.dt_s = dt_s;
+    input.q_ik = q_ik_;
+    input.X_BE_target = X_target_;
+    input.robot = &robot;
+    // the stylus velocity is the target's feed-forward, unless the target is held or clamped
+    if (!sample.clutch && out->mapping_status.ok()) {
+      input.V_BE_feedforward.head<3>() = mapping_.VelocityToRobot(v_filtered_);
     }
+    out->ik_status = ik_->Step(input, &q_next, out);
     qdot_ik_ = (q_next - q_ik_) / dt_s;
     q_ik_ = q_next;
   } else {
     qdot_ik_.setZero();
   }
   out->q_ik = q_ik_;
-  out->ik_sigma_min = ik_.diagnostics().sigma_min;
-  out->seiko_depth_m = seiko_contact_.depth_m();
-  out->seiko_target_n = seiko_contact_.target_normal_force_n();
-  out->seiko_measured_n = seiko_contact_.measured_normal_force_n();
+  ik_->Report(out);
 
   // 5. the servo goal, streamed at the command rate with the moving_time profile
   out->q_goal = Goal();

@@ -22,8 +22,8 @@
 /// resolved-rate IK; once the arm touches something (the measured contact force), the contact
 /// point is held and the operator's push beyond the surface becomes a target normal force
 /// (SeikoContactSwitch). The goal is the flexibility feed-forward θ_cmd = q_d + K⁻¹·τ_d
-/// (algorithms.md §1.4): τ_d already holds gravity and the push, so gravity_compensation does not
-/// apply.
+/// (core/ik/seiko_ik.h): τ_d already holds gravity and the push, so gravity_compensation does not
+/// apply. The solver is a PipelineIk (core/ik/pipeline_ik.h) chosen once by ik_solver.
 ///
 /// Safety: a stale or invalid stylus sample or robot state makes the IK stop (the arm holds its
 /// goal) and the force zero; non-finite input never reaches the command or the force; commands
@@ -31,24 +31,21 @@
 ///
 /// Step() is noexcept and allocates nothing; the pipeline reads no clock (t_s is passed in).
 
+#include <memory>
 #include <string>
 
 #include "core/command/command_stream.h"
 #include "core/filter/one_euro_filter.h"
 #include "core/haptics/passivity_observer.h"
 #include "core/haptics/virtual_coupling.h"
-#include "core/ik/resolved_rate_ik.h"
-#include "core/ik/seiko_contact_switch.h"
-#include "core/ik/seiko_ik.h"
+#include "core/ik/pipeline_ik.h"
 #include "core/io_types.h"
 #include "core/kinematics/serial_chain.h"
 #include "core/mapping/frame_mapping.h"
+#include "core/pipeline_output.h"
 
 namespace teleop {
 
-enum class CouplingReference { kRaw, kExpected };
-enum class IkFeedback { kModel, kMeasured };
-enum class IkSolverKind { kResolvedRate, kSeiko };
 
 struct PipelineConfig {
   bool filter_enabled{true};
@@ -81,36 +78,6 @@ struct PipelineConfig {
   std::string Validate() const;
 };
 
-struct PipelineOutput {
-  double t_s{0.0};
-  bool fresh{false};                                       ///< stylus and robot were both usable
-  Eigen::Vector3d p_DS_filtered{Eigen::Vector3d::Zero()};  ///< filtered stylus position [m]
-  Eigen::Vector3d v_DS_filtered{Eigen::Vector3d::Zero()};  ///< its velocity [m/s]
-  Eigen::Isometry3d X_BE_target{Eigen::Isometry3d::Identity()};  ///< mapped target
-  JointVector q_ik{JointVector::Zero()};                         ///< the IK's joint state [rad]
-  JointVector q_goal{JointVector::Zero()};      ///< with the gravity feed-forward [rad]
-  JointCommand command;                         ///< issued = true on command ticks
-  JointVector q_expected{JointVector::Zero()};  ///< expected measured joints [rad]
-  Eigen::Vector3d p_BE_expected{Eigen::Vector3d::Zero()};
-  Eigen::Vector3d f_D{Eigen::Vector3d::Zero()};           ///< force for the stylus [N]
-  Eigen::Vector3d f_B{Eigen::Vector3d::Zero()};           ///< the same in B [N]
-  Eigen::Vector3d f_D_raw{Eigen::Vector3d::Zero()};       ///< what the raw-target law gives [N]
-  Eigen::Vector3d f_D_expected{Eigen::Vector3d::Zero()};  ///< what the expected law gives [N]
-  bool saturated{false};
-  double ramp{0.0};
-  double passivity_alpha_ns_per_m{0.0};
-  double ik_sigma_min{0.0};
-  /// SEIKO only: its step (q_d, τ_d, λ, residual), the contact request (with the force loop's
-  /// correction), the push depth, the operator's target and the measured normal force
-  SeikoOutput seiko;
-  SeikoContact seiko_contact;
-  double seiko_depth_m{0.0};
-  double seiko_target_n{0.0};
-  double seiko_measured_n{0.0};
-  Status filter_status, mapping_status, ik_status, command_status, coupling_status,
-      passivity_status;
-};
-
 class TeleopPipeline {
  public:
   /// Throws std::invalid_argument if config.Validate() is not empty. `chain` must outlive it.
@@ -125,21 +92,19 @@ class TeleopPipeline {
               PipelineOutput* out) noexcept;
 
   const PipelineConfig& config() const { return config_; }
+  /// The IK stage the configuration chose (its log columns: PipelineIk::LogColumns).
+  const PipelineIk& ik() const { return *ik_; }
 
  private:
-  // K⁻¹·(g(q) + D·q̇), each term as configured: the goal offset that cancels the servo's sag
-  JointVector ServoFeedForward(const JointVector& q, const JointVector& qdot) const noexcept;
-  // the servo goal of the present IK state: q_ik plus the solver's feed-forward
+  // the servo goal of the present IK state: q_ik plus K⁻¹ times the stage's feed-forward torque
+  // (and the damping term D·q̇ when configured)
   JointVector Goal() const noexcept;
 
   PipelineConfig config_;
   const SerialChain& chain_;
   OneEuroFilter3 filter_;
   FrameMapping mapping_;
-  ResolvedRateIk ik_;
-  SeikoIk seiko_;
-  SeikoContactSwitch seiko_contact_;
-  JointVector seiko_tau_{JointVector::Zero()};  // τ_d of the last SEIKO step
+  std::unique_ptr<PipelineIk> ik_;
   CommandStream stream_;
   VirtualCoupling coupling_expected_;
   VirtualCoupling coupling_raw_;

@@ -74,6 +74,8 @@ add_executable(app_tests
   app/scenario_loader_test.cc
   app/resolved_rate_ik_kdl_test.cc
   app/scene_test.cc
+  app/session_test.cc
+  app/run_metrics_test.cc
   app/seiko_ik_test.cc
   app/stylus_sources_test.cc
   app/udp_stylus_test.cc
@@ -104,10 +106,15 @@ gtest_discover_tests(touch_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 
 # integration: the shipped scenarios run headless, judged on summary and log
 add_executable(integration_tests
+  integration/interrupt_test.cc
+  integration/run_outcome_test.cc
   integration/scenario_regression_test.cc
 )
 target_link_libraries(integration_tests PRIVATE teleop_app teleop_test_support GTest::gtest_main
   teleop_warnings)
+# the interrupt tests signal a child `teleop run`: the built binary
+add_dependencies(integration_tests teleop)
+target_compile_definitions(integration_tests PRIVATE TELEOP_BINARY="$<TARGET_FILE:teleop>")
 gtest_discover_tests(integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
 
 # render: off-screen frames and video, only in builds that can render

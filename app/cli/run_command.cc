@@ -6,7 +6,7 @@
 #include "app/model/urdf_chain_loader.h"
 #include "app/render/osmesa_context.h"
 #include "app/report/atomic_file.h"
-#include "app/run/run_rig.h"
+#include "app/run/interrupt.h"
 #include "app/run/scenario_runner.h"
 #include "app/scenario/scenario_loader.h"
 #include "app/sim/mujoco_handles.h"
@@ -97,15 +97,10 @@ int RunRun(const RunCommandOptions& options, bool terminal, std::ostream& out, s
     if (options.telemetry_given && run.telemetry_url.empty())
       run.telemetry_url = kDefaultTelemetryUrl;
     run.telemetry_every = options.telemetry_every;
+    run.interrupts = InterruptCount();
     const RunResult result = RunScenario(scenario, run);
-    out << scenario.name << ": " << Format(scenario.duration_s) << " s simulated at "
-        << Format(FigureValue(result.figures, "real_time_factor")) << "x real time -> "
-        << result.out_dir << "\n";
-    for (const ExpectationResult& e : result.expectations) {
-      out << (e.ok ? "  ok    " : "  FAIL  ") << e.expectation.metric << " = " << Format(e.value)
-          << "  (min " << Format(e.expectation.min) << ", max " << Format(e.expectation.max)
-          << ")\n";
-    }
+    PrintRunResult(scenario, result, out);
+    if (result.interrupted) return kExitInterrupted;
     return result.all_expectations_met ? kExitOk : kExitExpectationFailed;
   } catch (const ScenarioError& e) {
     err << "teleop run: " << e.what() << "\n";

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -301,7 +302,8 @@ std::string GnuplotMessage(const std::string& output) {
 // Runs gnuplot with `script` on stdin; throws OutputError naming `file` unless it exits with 0.
 // stdin, stdout and stderr are one socket: writing with MSG_NOSIGNAL cannot raise SIGPIPE if
 // gnuplot dies early, and polling the one descriptor cannot deadlock on a full pipe.
-void RunGnuplot(const std::string& script, const std::string& file) {
+void RunGnuplot(const std::string& script, const std::string& file,
+                const std::function<bool()>& cancelled) {
   int fds[2];
   if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0) {
     throw OutputError(file + ": cannot run gnuplot (socketpair: " + std::strerror(errno) + ")");
@@ -329,10 +331,20 @@ void RunGnuplot(const std::string& script, const std::string& file) {
   std::string output;
   for (;;) {
     pollfd p{fd, static_cast<short>(POLLIN | (sent < script.size() ? POLLOUT : 0)), 0};
-    if (poll(&p, 1, -1) < 0) {
+    const int ready = poll(&p, 1, cancelled ? 20 : -1);
+    if (ready < 0) {
       if (errno == EINTR) continue;
       break;
     }
+    if (cancelled && cancelled()) {
+      kill(pid, SIGKILL);
+      close(fd);
+      int status = 0;
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      throw PlotsCancelled(file + ": cancelled");
+    }
+    if (ready == 0) continue;
     if (sent < script.size() && (p.revents & (POLLOUT | POLLERR | POLLHUP))) {
       const ssize_t n = send(fd, script.data() + sent, script.size() - sent, MSG_NOSIGNAL);
       if (n > 0) sent += static_cast<std::size_t>(n);
@@ -406,7 +418,7 @@ std::vector<std::string> PlotFileNames() {
 }
 
 void WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
-                const PlotSpec& spec) {
+                const PlotSpec& spec, const std::function<bool()>& cancelled) {
   if (const std::string error = spec.Validate(); !error.empty()) {
     throw std::invalid_argument("PlotSpec: " + error);
   }
@@ -429,8 +441,9 @@ void WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
   for (const PlotJob& job : jobs) {
     const std::string path = plots_dir + "/" + job.file;
     partials.Add(path + kPartialSuffix);
-    running.push_back(std::async(std::launch::async, [&log_csv_path, &spec, &job, path] {
-      RunGnuplot(Script(log_csv_path, path + kPartialSuffix, job, spec), path);
+    running.push_back(std::async(std::launch::async, [&log_csv_path, &spec, &job, path,
+                                                      &cancelled] {
+      RunGnuplot(Script(log_csv_path, path + kPartialSuffix, job, spec), path, cancelled);
     }));
   }
   std::exception_ptr failure;

@@ -11,9 +11,11 @@
 ///
 /// Needs `gnuplot` (Debian gnuplot-nox, 5.4 or later, pngcairo terminal) on PATH.
 
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "app/report/atomic_file.h"
 #include "core/types.h"
 
 namespace teleop::app {
@@ -44,8 +46,15 @@ std::vector<std::string> PlotFileNames();
 /// replacing earlier plots of the same names. Throws std::invalid_argument if spec.Validate()
 /// fails, and OutputError (app/report/atomic_file.h), naming the file, if the log cannot be read
 /// or lacks a column, if gnuplot is missing or fails, or if a plot cannot be moved into place;
-/// no "*.partial" file is left behind.
+/// no "*.partial" file is left behind. `cancelled` (optional) is asked every 20 ms while gnuplot
+/// draws: once it returns true, gnuplot is stopped and PlotsCancelled thrown, leaving no new plot.
 void WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
-                const PlotSpec& spec);
+                const PlotSpec& spec, const std::function<bool()>& cancelled = {});
+
+/// WritePlots stopped by its `cancelled` callback.
+class PlotsCancelled : public OutputError {
+ public:
+  using OutputError::OutputError;
+};
 
 }  // namespace teleop::app

@@ -4,27 +4,24 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <memory>
 
 #include "app/model/source_tree.h"
-#include "app/model/urdf_chain_loader.h"
 #include "app/report/atomic_file.h"
 #include "app/report/csv_log_writer.h"
 #include "app/report/json_writer.h"
 #include "app/report/plots.h"
 #include "app/report/udp_telemetry.h"
-#include "app/run/run_rig.h"
-#include "app/run/seiko_metrics.h"
 #include "app/run/tick_log.h"
-#include "app/run/video_recording.h"
+#include "app/run/tick_sinks.h"
 #include "app/scenario/scenario_loader.h"
 
 namespace teleop::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-constexpr const char* kOutputs[] = {"log.csv", "summary.json", "scenario.resolved.yaml",
-                                    "video.mp4"};
+namespace fs = std::filesystem;
 
 // a robot that can no longer read or move ends the run: it holds, and the error names what failed
 [[noreturn]] void StopOnRobotFailure(RobotBackend* robot, const Status& status) {
@@ -34,135 +31,42 @@ constexpr const char* kOutputs[] = {"log.csv", "summary.json", "scenario.resolve
   throw DeviceError(what);
 }
 
-// the figures of one run, without writing anything but the log (when given)
-Figures Simulate(const Scenario& scenario, const SerialChain& chain, CsvLogWriter* log,
-                 CsvLogWriter* trace, const std::string& video_path, UdpTelemetry* telemetry,
-                 std::ostream* progress) {
-  RunRig rig = MakeRunRig(scenario, chain);
-  TeleopPipeline pipeline(MakePipelineConfig(scenario, rig.servo_stiffness_n_m_per_rad,
-                                             rig.servo_damping_n_m_s_per_rad),
-                          chain);
-  const TickLog tick_log(chain, scenario.ik.solver == IkSolverKind::kSeiko);
-  std::vector<double> row(tick_log.columns().size());
-
-  const double dt = 1.0 / scenario.rates.haptic_hz;
-  const long ticks = std::lround(scenario.duration_s * scenario.rates.haptic_hz);
-  RunMetrics metrics(static_cast<std::size_t>(ticks));
-  std::unique_ptr<SeikoMetrics> seiko_metrics;
-  if (scenario.ik.solver == IkSolverKind::kSeiko) {
-    seiko_metrics = std::make_unique<SeikoMetrics>(chain, scenario.ik.seiko.torque_limit_fraction,
-                                                   scenario.rates.haptic_hz);
-  }
-  RobotState state;
-  if (const Status s = rig.robot->Read(0.0, &state); s.code == StatusCode::kFailed) {
-    StopOnRobotFailure(rig.robot.get(), s);
-  }
-  pipeline.Reset(0.0, state);
-
-  // the video, if asked for: frames due in simulated time, the first one at t = 0
-  std::unique_ptr<VideoRecording> video;
-  const double last_frame_t = scenario.duration_s - 0.5 / scenario.render.fps;
-  FrameDecorations decorations;
-  decorations.show_target = true;
-  decorations.show_contact = true;
-  if (!video_path.empty()) {
-    video = std::make_unique<VideoRecording>(rig.world.get(), scenario.render, video_path);
-    decorations.p_target_B = decorations.p_contact_B = state.X_BE.translation();
-    video->Update(0.0, decorations);
-  }
-
-  StylusSample sample;
-  PipelineOutput out;
-  const Clock::time_point start = Clock::now();
-  Clock::time_point last_progress = start;
-  for (long k = 0; k < ticks; ++k) {
-    const double t = k * dt;
-    rig.stylus->Read(t, &sample);
-    if (const Status s = rig.robot->Read(t, &state); s.code == StatusCode::kFailed) {
-      StopOnRobotFailure(rig.robot.get(), s);
-    }
-    const Clock::time_point before = Clock::now();
-    pipeline.Step(t, sample, state, &out);
-    metrics.AddStepTime(std::chrono::duration<double, std::micro>(Clock::now() - before).count());
-    if (const Status s = rig.robot->Write(t, out.command); s.code == StatusCode::kFailed) {
-      StopOnRobotFailure(rig.robot.get(), s);
-    }
-    rig.device->WriteForce(t, out.f_D);
-
-    TickRecord record;
-    record.t_s = t;
-    record.p_target_B = out.X_BE_target.translation();
-    record.p_ee_B = state.X_BE.translation();
-    record.in_contact = state.in_contact;
-    record.f_contact_B = state.f_contact_B;
-    record.f_D = out.f_D;
-    record.f_D_raw = out.f_D_raw;
-    record.saturated = out.saturated;
-    record.p_stylus_D = sample.p_DS;
-    record.p_filtered_D = out.p_DS_filtered;
-    if (rig.intention) {
-      record.has_intended = true;
-      record.p_intended_D = rig.intention->IntendedPosition(t);
-    }
-    metrics.Add(record);
-    if (seiko_metrics) seiko_metrics->Add(out, state);
-    if (trace != nullptr && sample.valid) {
-      const double values[] = {
-          sample.t_s,      sample.p_DS.x(),           sample.p_DS.y(),
-          sample.p_DS.z(), sample.clutch ? 1.0 : 0.0, sample.button2 ? 1.0 : 0.0};
-      trace->WriteRow(values, 6);
-    }
-    const bool log_due = log != nullptr && k % scenario.rates.log_every == 0;
-    if (log_due || telemetry != nullptr) tick_log.Fill(sample, state, out, row.data());
-    if (log_due) log->WriteRow(row.data(), row.size());
-    if (telemetry != nullptr) telemetry->Send(row.data());
-    rig.advance_to(t + dt);
-    if (video && t + dt <= last_frame_t) {
-      decorations.t_s = t + dt;
-      decorations.p_target_B = out.X_BE_target.translation();
-      decorations.p_contact_B = state.X_BE.translation();
-      decorations.f_contact_B = state.f_contact_B;
-      decorations.feedback_n = out.f_D.norm();
-      video->Update(t + dt, decorations);
-    }
-
-    if (progress != nullptr && Clock::now() - last_progress > std::chrono::milliseconds(200)) {
-      last_progress = Clock::now();
-      const double wall = std::chrono::duration<double>(last_progress - start).count();
-      const double rate = wall > 0 ? t / wall : 0.0;
-      const double eta = rate > 0 ? (scenario.duration_s - t) / rate : 0.0;
-      const int filled = static_cast<int>(20.0 * t / scenario.duration_s);
-      char line[200];
-      std::snprintf(
-          line, sizeof(line), "\r[%s] [%-20.*s] %6.2f / %.2f s  %5.1fx real time  ETA %4.1f s ",
-          scenario.name.c_str(), filled, "####################", t, scenario.duration_s, rate, eta);
-      *progress << line << std::flush;
+// The folders a run creates for its outputs: if the run fails, those it created and left empty
+// are removed again, so a failed run leaves no empty output folder behind.
+class CreatedFolders {
+ public:
+  CreatedFolders() = default;
+  CreatedFolders(const CreatedFolders&) = delete;
+  CreatedFolders& operator=(const CreatedFolders&) = delete;
+  ~CreatedFolders() {
+    if (kept_) return;
+    std::error_code error;
+    for (auto it = created_.rbegin(); it != created_.rend(); ++it) {
+      if (fs::is_empty(*it, error)) fs::remove(*it, error);
     }
   }
-  const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  if (progress != nullptr) *progress << "\r" << std::string(60, ' ') << "\r" << std::flush;
+  // creates `dir` and its missing parents, remembering which were missing
+  void Create(const std::string& dir) {
+    std::vector<fs::path> missing;
+    std::error_code error;
+    for (fs::path p = fs::absolute(dir, error); !p.empty() && !fs::exists(p, error);
+         p = p.parent_path()) {
+      missing.push_back(p);
+      if (p == p.parent_path()) break;
+    }
+    CreateDirectories(dir);
+    created_.insert(created_.end(), missing.rbegin(), missing.rend());
+  }
+  void Keep() { kept_ = true; }
 
-  Figures figures = {{"ticks", static_cast<double>(ticks)},
-                     {"wall_s", wall_s},
-                     {"real_time_factor", wall_s > 0 ? scenario.duration_s / wall_s : 0.0}};
-  const Figures measured = metrics.Finish();
-  figures.insert(figures.end(), measured.begin(), measured.end());
-  if (seiko_metrics) {
-    const Figures seiko = seiko_metrics->Finish();
-    figures.insert(figures.end(), seiko.begin(), seiko.end());
-  }
-  if (video) {
-    video->Finish();
-    const double render_s = video->render_wall_s();
-    figures.push_back({"render.frames", static_cast<double>(video->frames())});
-    figures.push_back({"render.fps", render_s > 0 ? video->frames() / render_s : 0.0});
-  }
-  if (rig.device_figures) {
-    const Figures device = rig.device_figures();
-    figures.insert(figures.end(), device.begin(), device.end());
-  }
-  if (rig.pacer) figures.push_back({"pacer.overruns", static_cast<double>(rig.pacer->overruns())});
-  return figures;
+ private:
+  std::vector<fs::path> created_;
+  bool kept_{false};
+};
+
+void Remove(const std::string& path) {
+  std::error_code error;
+  fs::remove(path, error);
 }
 
 // {"a.b": 1, "a.c": 2, "d": 3} → {"a": {"b": 1, "c": 2}, "d": 3}: consecutive figures share groups
@@ -181,12 +85,24 @@ void WriteFigures(const Figures& figures, JsonWriter* json) {
   if (!group.empty()) json->EndObject();
 }
 
+void Bound(double bound, JsonWriter* json) {
+  if (HasBound(bound)) {
+    json->Number(bound);
+  } else {
+    json->Null();
+  }
+}
+
 std::string SummaryJson(const Scenario& scenario, const RunResult& result) {
   JsonWriter json(2);
   json.BeginObject();
   json.Key("scenario").String(scenario.name);
   json.Key("duration_s").Number(scenario.duration_s);
+  json.Key("interrupted").Bool(result.interrupted);
   WriteFigures(result.figures, &json);
+  json.Key("warnings").BeginArray();
+  for (const std::string& w : result.warnings) json.String(w);
+  json.EndArray();
   json.Key("variants").BeginObject();
   for (const auto& [name, figures] : result.variants) {
     json.Key(name).BeginObject();
@@ -199,9 +115,12 @@ std::string SummaryJson(const Scenario& scenario, const RunResult& result) {
     json.BeginObject();
     json.Key("name").String(e.expectation.metric);
     json.Key("value").Number(e.value);
-    json.Key("min").Number(e.expectation.min);
-    json.Key("max").Number(e.expectation.max);
+    json.Key("min");
+    Bound(e.expectation.min, &json);
+    json.Key("max");
+    Bound(e.expectation.max, &json);
     json.Key("ok").Bool(e.ok);
+    if (!e.ok) json.Key("reason").String(e.reason);
     json.EndObject();
   }
   json.EndArray();
@@ -209,40 +128,89 @@ std::string SummaryJson(const Scenario& scenario, const RunResult& result) {
   return json.str() + "\n";
 }
 
+ExpectationResult Judge(const Expectation& e, const Figures& figures) {
+  const double value = FigureValue(figures, e.metric);
+  if (!std::isfinite(value)) return {e, value, false, "not measured"};
+  if (value < e.min) return {e, value, false, "below min"};
+  if (value > e.max) return {e, value, false, "above max"};
+  return {e, value, true, ""};
+}
+
+// the figures of one session of `model`, writing nothing (variants)
+RunReport RunFiguresOnly(const std::shared_ptr<const RigModel>& model) {
+  Session session(model);
+  const Scenario& s = model->scenario();
+  ClockSink clock;
+  MetricsSink metrics(s.rates.haptic_hz, session.intention(), s.master.stale_after_s);
+  std::unique_ptr<SeikoSink> seiko;
+  DeviceSink device(&session);
+  std::vector<TickSink*> sinks = {&clock, &metrics};
+  if (s.ik.solver == IkSolverKind::kSeiko) {
+    seiko = std::make_unique<SeikoSink>(model->robot_table().effort_n_m,
+                                        s.ik.seiko.torque_limit_fraction, s.rates.haptic_hz);
+    sinks.push_back(seiko.get());
+  }
+  sinks.push_back(&device);
+  return RunTicks(&session, sinks);
+}
+
 }  // namespace
 
-PipelineConfig MakePipelineConfig(const Scenario& s, const JointVector& servo_stiffness,
-                                  const JointVector& servo_damping) {
-  PipelineConfig c;
-  c.filter_enabled = s.filter.enabled;
-  c.filter = s.filter.params;
-  c.mapping = s.mapping.params;
-  c.anchor_at_start = s.mapping.anchor_at_start;
-  c.ik.k_t_per_s = s.ik.k_t_per_s;
-  c.ik.k_r_per_s = s.ik.k_r_per_s;
-  c.ik.damping = s.ik.damping;
-  c.ik.sigma_threshold = s.ik.sigma_threshold;
-  c.ik.max_linear_m_per_s = s.ik.max_linear_m_per_s;
-  c.ik.max_angular_rad_per_s = s.ik.max_angular_rad_per_s;
-  c.ik_solver = s.ik.solver;
-  c.seiko = s.ik.seiko;
-  c.seiko.dt_s = 1.0 / s.rates.haptic_hz;
-  c.seiko_contact = s.ik.seiko_contact;
-  c.ik_feedback = s.ik.feedback;
-  c.position_only = s.ik.position_only;
-  c.gravity_compensation = s.ik.gravity_compensation;
-  c.velocity_compensation = s.ik.velocity_compensation;
-  c.command.command_hz = s.rates.command_hz;
-  c.command.profile = s.command.profile;
-  c.command.stale_after_s = s.command.stale_after_s;
-  c.coupling = s.haptics.coupling;
-  c.reference = s.haptics.reference;
-  c.passivity_enabled = s.haptics.passivity_enabled;
-  c.passivity = s.haptics.passivity;
-  c.servo_stiffness_n_m_per_rad = servo_stiffness;
-  c.servo_damping_n_m_s_per_rad = servo_damping;
-  c.stale_after_s = s.master.stale_after_s;
-  return c;
+bool HasBound(double bound) { return std::isfinite(bound) && std::abs(bound) < 1e300; }
+
+RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
+                   const volatile std::sig_atomic_t* interrupts) {
+  const Scenario& scenario = session->model().scenario();
+  TeleopPipeline& pipeline = session->pipeline();
+  RobotBackend& robot = session->robot();
+  StylusSource& stylus = session->stylus();
+  HapticDevice& device = session->device();
+  const double dt = 1.0 / scenario.rates.haptic_hz;
+  const long ticks = std::lround(scenario.duration_s * scenario.rates.haptic_hz);
+
+  RobotState state;
+  if (const Status s = robot.Read(0.0, &state); s.code == StatusCode::kFailed) {
+    StopOnRobotFailure(&robot, s);
+  }
+  pipeline.Reset(0.0, state);
+  for (TickSink* sink : sinks) sink->Start(state);
+
+  StylusSample sample;
+  PipelineOutput out;
+  TickView view;
+  view.dt_s = dt;
+  view.sample = &sample;
+  view.robot = &state;
+  view.out = &out;
+  long k = 0;
+  for (; k < ticks; ++k) {
+    if (interrupts != nullptr && *interrupts > 0) break;
+    const double t = k * dt;
+    stylus.Read(t, &sample);
+    if (const Status s = robot.Read(t, &state); s.code == StatusCode::kFailed) {
+      StopOnRobotFailure(&robot, s);
+    }
+    const Clock::time_point before = Clock::now();
+    pipeline.Step(t, sample, state, &out);
+    view.step_us = std::chrono::duration<double, std::micro>(Clock::now() - before).count();
+    if (const Status s = robot.Write(t, out.command); s.code == StatusCode::kFailed) {
+      StopOnRobotFailure(&robot, s);
+    }
+    device.WriteForce(t, out.f_D);
+    session->AdvanceTo(t + dt);
+    view.index = k;
+    view.t_s = t;
+    for (TickSink* sink : sinks) sink->OnTick(view);
+  }
+
+  RunReport report;
+  report.ticks_run = k;
+  report.interrupted = k < ticks;
+  report.warnings = session->model().warnings();
+  for (TickSink* sink : sinks) sink->Finish(&report);
+  // the arm holds where it is, the stylus force goes to zero
+  session->Stop(k * dt);
+  return report;
 }
 
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
@@ -250,8 +218,9 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   if (options.render && scenario.robot.backend == RobotBackendKind::kHardware) {
     throw ScenarioError("--render: rendering needs the simulation, and robot.backend is hardware");
   }
-  const SerialChain chain = LoadUrdfChain(scenario.robot.urdf);
-  const std::vector<std::string> columns = TickLog(chain, scenario.ik.solver == IkSolverKind::kSeiko).columns();
+  // every file the run reads, read before anything is written
+  const std::shared_ptr<const RigModel> model = RigModel::Build(scenario);
+  const std::vector<std::string>& columns = model->log_columns();
   result.out_dir =
       options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + scenario.name : options.out_dir;
   // live telemetry: checked before anything is written
@@ -264,45 +233,102 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
       throw ScenarioError(std::string("--telemetry: ") + e.what());
     }
   }
+
+  CreatedFolders folders;
   std::unique_ptr<CsvLogWriter> log;
   if (options.write_outputs) {
-    CreateDirectories(result.out_dir);
-    for (const char* name : kOutputs) std::filesystem::remove(result.out_dir + "/" + name);
-    for (const std::string& name : PlotFileNames()) {
-      std::filesystem::remove(result.out_dir + "/plots/" + name);
-    }
+    folders.Create(result.out_dir);
     log = std::make_unique<CsvLogWriter>(result.out_dir + "/log.csv", columns);
   }
   std::unique_ptr<CsvLogWriter> trace;
   if (!options.trace_path.empty()) {
-    trace = std::make_unique<CsvLogWriter>(
-        options.trace_path, std::vector<std::string>{"t", "x", "y", "z", "clutch", "button2"});
-  }
-  const bool render = options.render || scenario.render.enabled;
-  const std::string video_path =
-      render && options.write_outputs ? result.out_dir + "/video.mp4" : std::string();
-  result.figures = Simulate(scenario, chain, log.get(), trace.get(), video_path, telemetry.get(),
-                            options.progress);
-  if (telemetry) {
-    result.figures.push_back({"telemetry.sent", static_cast<double>(telemetry->sent())});
-    result.figures.push_back({"telemetry.dropped", static_cast<double>(telemetry->dropped())});
+    const fs::path parent = fs::path(options.trace_path).parent_path();
+    if (!parent.empty()) folders.Create(parent.string());
+    trace = std::make_unique<CsvLogWriter>(options.trace_path, TraceSink::Columns());
   }
 
-  // variants: the same scenario with some values changed, figures only
-  for (const Variant& variant : scenario.variants) {
-    std::vector<std::string> overrides = scenario.overrides;
-    overrides.insert(overrides.end(), variant.set.begin(), variant.set.end());
-    Scenario changed = LoadScenario(scenario.source_path, overrides);
-    changed.variants.clear();
-    result.variants.emplace_back(variant.name, Simulate(changed, LoadUrdfChain(changed.robot.urdf),
-                                                        nullptr, nullptr, "", nullptr, nullptr));
+  // the run: one session, its sinks in summary order
+  Session session(model);
+  const TickLog tick_log(model->chain(), &session.pipeline().ik());
+  const double hz = scenario.rates.haptic_hz;
+  ClockSink clock;
+  MetricsSink metrics(hz, session.intention(), scenario.master.stale_after_s);
+  std::unique_ptr<SeikoSink> seiko;
+  std::unique_ptr<VideoSink> video;
+  DeviceSink device(&session);
+  std::unique_ptr<TelemetrySink> telemetry_sink;
+  std::unique_ptr<LogSink> log_sink;
+  std::unique_ptr<TraceSink> trace_sink;
+  std::unique_ptr<ProgressSink> progress;
+  std::vector<TickSink*> sinks = {&clock, &metrics};
+  if (scenario.ik.solver == IkSolverKind::kSeiko) {
+    seiko = std::make_unique<SeikoSink>(model->robot_table().effort_n_m,
+                                        scenario.ik.seiko.torque_limit_fraction, hz);
+    sinks.push_back(seiko.get());
+  }
+  const bool render = options.render || scenario.render.enabled;
+  if (render && options.write_outputs) {
+    video = std::make_unique<VideoSink>(session.world(), scenario.render, scenario.duration_s,
+                                        result.out_dir + "/video.mp4");
+    sinks.push_back(video.get());
+  }
+  sinks.push_back(&device);
+  if (telemetry) {
+    telemetry_sink = std::make_unique<TelemetrySink>(tick_log, telemetry.get());
+    sinks.push_back(telemetry_sink.get());
+  }
+  if (log) {
+    log_sink = std::make_unique<LogSink>(tick_log, log.get(), scenario.rates.log_every);
+    sinks.push_back(log_sink.get());
+  }
+  if (trace) {
+    trace_sink = std::make_unique<TraceSink>(trace.get());
+    sinks.push_back(trace_sink.get());
+  }
+  if (options.progress != nullptr) {
+    progress = std::make_unique<ProgressSink>(options.progress, scenario.name, scenario.duration_s);
+    sinks.push_back(progress.get());
+  }
+  RunReport report = RunTicks(&session, sinks, options.interrupts);
+  result.figures = std::move(report.figures);
+  result.warnings = std::move(report.warnings);
+  result.interrupted = report.interrupted;
+  const std::function<bool()> abandoning = [interrupts = options.interrupts] {
+    return interrupts != nullptr && *interrupts > 1;
+  };
+
+  // variants: the same scenario with some values changed, figures only (not after an interrupt)
+  if (!result.interrupted) {
+    for (const Variant& variant : scenario.variants) {
+      std::vector<std::string> overrides = scenario.overrides;
+      overrides.insert(overrides.end(), variant.set.begin(), variant.set.end());
+      Scenario changed = LoadScenario(scenario.source_path, overrides);
+      changed.variants.clear();
+      result.variants.emplace_back(variant.name,
+                                   RunFiguresOnly(RigModel::Build(changed)).figures);
+    }
   }
 
   for (const Expectation& e : scenario.expect) {
-    const double value = FigureValue(result.figures, e.metric);
-    const bool ok = std::isfinite(value) && value >= e.min && value <= e.max;
-    result.expectations.push_back({e, value, ok});
-    result.all_expectations_met = result.all_expectations_met && ok;
+    result.expectations.push_back(Judge(e, result.figures));
+    result.all_expectations_met = result.all_expectations_met && result.expectations.back().ok;
+  }
+
+  // the video first: a failed encoding fails the run before anything is committed (after an
+  // interrupt it is dropped instead, and a second signal drops it unencoded)
+  bool video_written = false;
+  if (video) {
+    if (result.interrupted) {
+      try {
+        video->Complete(abandoning());
+        video_written = !abandoning();
+      } catch (const std::exception&) {
+        video->Complete(true);
+      }
+    } else {
+      video->Complete(false);
+      video_written = true;
+    }
   }
 
   if (trace) trace->Commit();
@@ -310,16 +336,62 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     log->Commit();
     WriteFileAtomically(result.out_dir + "/scenario.resolved.yaml", ResolvedYaml(scenario));
     WriteFileAtomically(result.out_dir + "/summary.json", SummaryJson(scenario, result));
-    if (options.plots) {
+    folders.Keep();
+    // what an earlier run left that this one does not produce
+    if (!video_written) Remove(result.out_dir + "/video.mp4");
+    bool plotted = false;
+    if (options.plots && !abandoning()) {
       PlotSpec spec;
       spec.deadband_m = scenario.haptics.coupling.deadband_m;
       spec.max_force_n = scenario.haptics.coupling.max_force_n;
-      spec.lower_rad = chain.lower_limits();
-      spec.upper_rad = chain.upper_limits();
-      WritePlots(result.out_dir + "/log.csv", result.out_dir + "/plots", spec);
+      spec.lower_rad = model->robot_table().lower_rad;
+      spec.upper_rad = model->robot_table().upper_rad;
+      try {
+        WritePlots(result.out_dir + "/log.csv", result.out_dir + "/plots", spec, abandoning);
+        plotted = true;
+      } catch (const PlotsCancelled&) {
+        // a second signal: no plots for this run
+      }
     }
+    if (!plotted) {
+      for (const std::string& name : PlotFileNames()) Remove(result.out_dir + "/plots/" + name);
+      std::error_code error;
+      if (fs::is_empty(result.out_dir + "/plots", error)) Remove(result.out_dir + "/plots");
+    }
+  } else {
+    folders.Keep();
   }
   return result;
+}
+
+namespace {
+
+std::string Format(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g", value);
+  return text;
+}
+
+std::string FormatBound(double bound) { return HasBound(bound) ? Format(bound) : "null"; }
+
+}  // namespace
+
+void PrintRunResult(const Scenario& scenario, const RunResult& result, std::ostream& out) {
+  const double ticks = FigureValue(result.figures, "ticks");
+  if (result.interrupted) {
+    out << scenario.name << ": interrupted after " << Format(ticks / scenario.rates.haptic_hz)
+        << " of " << Format(scenario.duration_s) << " s -> " << result.out_dir << "\n";
+  } else {
+    out << scenario.name << ": " << Format(scenario.duration_s) << " s simulated at "
+        << Format(FigureValue(result.figures, "real_time_factor")) << "x real time -> "
+        << result.out_dir << "\n";
+  }
+  for (const std::string& w : result.warnings) out << "  warning: " << w << "\n";
+  for (const ExpectationResult& e : result.expectations) {
+    out << (e.ok ? "  ok    " : "  FAIL  ") << e.expectation.metric << " = "
+        << (std::isfinite(e.value) ? Format(e.value) : "not measured") << "  (min "
+        << FormatBound(e.expectation.min) << ", max " << FormatBound(e.expectation.max) << ")\n";
+  }
 }
 
 }  // namespace teleop::app

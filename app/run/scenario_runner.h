@@ -1,24 +1,30 @@
 #pragma once
-/// Runs a scenario headless in lock step and writes its outputs (DESIGN §6):
+/// Runs a scenario headless and writes its outputs:
 ///   <out>/scenario.resolved.yaml   every value used
 ///   <out>/log.csv                  one row per logged tick (TickLog's columns)
-///   <out>/summary.json             the figures, variants and expectations
+///   <out>/summary.json             the figures, warnings, variants and expectations; with
+///                                  "interrupted": true when a signal ended the run early
 ///   <out>/video.mp4                with rendering: H.264 at render.fps of simulated time
 ///   <out>/plots/*.png              tracking, tracking error, forces, joints (unless plots off)
-/// Each file is written under a temporary name and renamed when complete; outputs of an earlier
-/// run in the same directory are removed first, so a failed run never leaves a file that looks
-/// like its result.
+/// Each file is written under a temporary name and renamed when complete. An earlier run's files
+/// in the same directory stay until this run's are committed; then the earlier outputs this run
+/// does not produce are removed. A run that fails leaves the directory as it found it (and
+/// removes a directory it created).
 ///
-/// One tick at haptic_hz: read the stylus, read the arm, TeleopPipeline::Step, write the command
-/// to the arm, the force to the stylus, log, then advance physics by whole steps to the next tick.
+/// The run: RigModel::Build (every file read), one Session over it, then the tick loop: read the
+/// stylus, read the arm, TeleopPipeline::Step, write the command to the arm and the force to the
+/// stylus, advance physics to the next tick, hand the tick to the sinks (app/run/tick_sinks.h).
 
+#include <csignal>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "app/run/rig_model.h"
 #include "app/run/run_metrics.h"
+#include "app/run/session.h"
+#include "app/run/tick_sink.h"
 #include "app/scenario/scenario.h"
-#include "core/pipeline.h"
 
 namespace teleop::app {
 
@@ -32,34 +38,53 @@ struct RunOptions {
   int telemetry_every{10};
   std::ostream* progress{nullptr};  ///< a terminal to draw a progress line on, or null
   /// If set, the stylus samples the pipeline read are written there as a recorded trace
-  /// (t, x, y, z, clutch, button2), ready for master.source: recorded.
+  /// (t, x, y, z, clutch, button2), ready for master.source: recorded; parent folders are
+  /// created.
   std::string trace_path;
+  /// A signal count (app/run/interrupt.h), read once per tick: above 0 the run stops at the next
+  /// tick and finishes as interrupted; at 2 or more the video and plots still to do are dropped.
+  /// Null: not interruptible.
+  const volatile std::sig_atomic_t* interrupts{nullptr};
 };
+
+/// An absent bound of an expectation (the loader's ±1e300 default) is written and printed as
+/// null.
+bool HasBound(double bound);
 
 struct ExpectationResult {
   Expectation expectation;
   double value;
   bool ok;
+  /// Why it failed: "not measured" (the figure does not apply to this run), "below min",
+  /// "above max"; empty when ok.
+  std::string reason;
 };
 
 struct RunResult {
   std::string out_dir;
-  Figures figures;  ///< real_time_factor, wall_s, ticks and RunMetrics' figures
+  Figures figures;  ///< the sinks' figures, in summary order
+  std::vector<std::string> warnings;
+  bool interrupted{false};
   std::vector<std::pair<std::string, Figures>> variants;
   std::vector<ExpectationResult> expectations;
   bool all_expectations_met{true};
 };
 
-/// The pipeline configuration a scenario asks for, with the servo model of the rig.
-PipelineConfig MakePipelineConfig(const Scenario& scenario, const JointVector& servo_stiffness,
-                                  const JointVector& servo_damping);
+/// Runs one session of `model` through the tick loop with `sinks` (in order) and returns what
+/// they report. Throws DeviceError if the arm fails (it holds first).
+RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
+                   const volatile std::sig_atomic_t* interrupts = nullptr);
 
-/// Runs `scenario` (and its variants). Throws ScenarioError, MujocoLoadError, TraceError,
-/// DeviceError or OutputError; nothing looks complete in the output directory if it does.
+/// Runs `scenario` (and its variants). Throws ScenarioError, ModelError, MujocoLoadError,
+/// TraceError, DeviceError, RenderError or OutputError; the output directory is then as it was.
 /// With robot.backend hardware the loop is paced on the wall clock (real_time_factor ≈ 1) and
 /// rendering is refused (ScenarioError: it needs the simulation). A robot Read or Write that
 /// returns kFailed ends the run: the robot is deactivated (it holds) and a DeviceError names what
 /// failed (RobotBackend::DescribeFailure, e.g. the port and the servo ID).
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options);
+
+/// What `teleop run` prints after a run: the headline, an interruption, the warnings and one line
+/// per expectation ("not measured" for a figure that does not apply, null for an absent bound).
+void PrintRunResult(const Scenario& scenario, const RunResult& result, std::ostream& out);
 
 }  // namespace teleop::app

@@ -13,9 +13,10 @@ constexpr double kSteadyWindow_s = 0.5;
 
 }  // namespace
 
-SeikoMetrics::SeikoMetrics(const SerialChain& chain, double torque_limit_fraction, double haptic_hz)
-    : tau_max_(torque_limit_fraction * chain.effort_limits()),
-      effort_(chain.effort_limits()),
+SeikoMetrics::SeikoMetrics(const JointVector& effort_n_m, double torque_limit_fraction,
+                           double haptic_hz)
+    : tau_max_(torque_limit_fraction * effort_n_m),
+      effort_(effort_n_m),
       dt_s_(1.0 / haptic_hz),
       window_ticks_(static_cast<std::size_t>(std::lround(kSteadyWindow_s * haptic_hz))) {}
 
@@ -48,18 +49,30 @@ void SeikoMetrics::Add(const PipelineOutput& out, const RobotState& robot) {
   steady_excess_ = steady_ticks_ == 1 ? excess : std::max(steady_excess_, excess);
 }
 
+const std::vector<std::string>& SeikoMetrics::FigureNames() {
+  static const std::vector<std::string> names = {
+      "seiko.max_residual_n_m", "seiko.max_torque_ratio", "seiko.max_effort_ratio",
+      "seiko.qp_failures",      "seiko.contact_s",        "seiko.max_target_n",
+      "seiko.steady_ticks",     "seiko.steady_force_error_n", "seiko.steady_force_excess_n"};
+  return names;
+}
+
 Figures SeikoMetrics::Finish() const {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const bool steady = steady_ticks_ > 0;
-  return {{"seiko.max_residual_n_m", max_residual_},
-          {"seiko.max_torque_ratio", max_torque_ratio_},
-          {"seiko.max_effort_ratio", max_effort_ratio_},
-          {"seiko.qp_failures", static_cast<double>(qp_failures_)},
-          {"seiko.contact_s", contact_ticks_ * dt_s_},
-          {"seiko.max_target_n", max_target_},
-          {"seiko.steady_ticks", static_cast<double>(steady_ticks_)},
-          {"seiko.steady_force_error_n", steady ? steady_error_ : nan},
-          {"seiko.steady_force_excess_n", steady ? steady_excess_ : nan}};
+  const double values[] = {max_residual_,
+                           max_torque_ratio_,
+                           max_effort_ratio_,
+                           static_cast<double>(qp_failures_),
+                           contact_ticks_ * dt_s_,
+                           max_target_,
+                           static_cast<double>(steady_ticks_),
+                           steady ? steady_error_ : nan,
+                           steady ? steady_excess_ : nan};
+  const std::vector<std::string>& names = FigureNames();
+  Figures figures;
+  for (std::size_t i = 0; i < names.size(); ++i) figures.push_back({names[i], values[i]});
+  return figures;
 }
 
 }  // namespace teleop::app

@@ -17,7 +17,6 @@
 #include <deque>
 
 #include "app/run/run_metrics.h"
-#include "core/kinematics/serial_chain.h"
 #include "core/pipeline.h"
 
 namespace teleop::app {
@@ -25,10 +24,13 @@ namespace teleop::app {
 class SeikoMetrics {
  public:
   /// τ_max = torque_limit_fraction × the chain's effort limits.
-  SeikoMetrics(const SerialChain& chain, double torque_limit_fraction, double haptic_hz);
+  /// `effort_n_m`: the URDF effort limits (RobotTable::effort_n_m).
+  SeikoMetrics(const JointVector& effort_n_m, double torque_limit_fraction, double haptic_hz);
 
   void Add(const PipelineOutput& out, const RobotState& robot);
+  /// The figures, named as FigureNames() and in its order.
   Figures Finish() const;
+  static const std::vector<std::string>& FigureNames();
 
  private:
   JointVector tau_max_, effort_;

@@ -19,7 +19,7 @@ double* PutJoints(const JointVector& q, double* p) {
 
 }  // namespace
 
-TickLog::TickLog(const SerialChain& chain, bool seiko) : seiko_(seiko) {
+TickLog::TickLog(const SerialChain& chain, const PipelineIk* ik) : ik_(ik) {
   columns_.push_back("t");
   AddXyz("stylus", &columns_);
   AddXyz("stylus_filtered", &columns_);
@@ -38,14 +38,8 @@ TickLog::TickLog(const SerialChain& chain, bool seiko) : seiko_(seiko) {
         "status/mapping", "status/ik", "status/command", "status/coupling"}) {
     columns_.push_back(c);
   }
-  if (!seiko_) return;
-  for (const RevoluteJoint& j : chain.joints()) columns_.push_back("seiko/q/" + j.name);
-  for (const RevoluteJoint& j : chain.joints()) columns_.push_back("seiko/tau/" + j.name);
-  AddXyz("seiko/lambda", &columns_);
-  for (const char* c : {"seiko/target_n", "seiko/request_n", "seiko/measured_n", "seiko/contact",
-                        "seiko/depth_m", "seiko/residual_n_m"}) {
-    columns_.push_back(c);
-  }
+  if (ik_ == nullptr) return;
+  for (std::string& c : ik_->LogColumns(chain)) columns_.push_back(std::move(c));
 }
 
 void TickLog::Fill(const StylusSample& sample, const RobotState& robot, const PipelineOutput& out,
@@ -72,16 +66,7 @@ void TickLog::Fill(const StylusSample& sample, const RobotState& robot, const Pi
                           &out.command_status, &out.coupling_status}) {
     *p++ = static_cast<double>(s->code);
   }
-  if (!seiko_) return;
-  p = PutJoints(out.seiko.q_d, p);
-  p = PutJoints(out.seiko.tau_d, p);
-  p = PutXyz(out.seiko.lambda_C, p);
-  *p++ = out.seiko_target_n;
-  *p++ = out.seiko_contact.target_normal_force_n;
-  *p++ = out.seiko_measured_n;
-  *p++ = out.seiko_contact.enabled ? 1.0 : 0.0;
-  *p++ = out.seiko_depth_m;
-  *p++ = out.seiko.equilibrium_residual_n_m;
+  if (ik_ != nullptr) ik_->FillLog(out, p);
 }
 
 }  // namespace teleop::app

@@ -6,10 +6,8 @@
 ///   t, stylus/x|y|z, stylus_filtered/x|y|z, target/x|y|z, expected/x|y|z, ee/x|y|z,
 ///   q/<joint>, q_cmd/<joint>, contact/fx|fy|fz, contact/in, feedback/x|y|z, feedback_raw/x|y|z,
 ///   feedback/saturated, feedback/ramp, clutch, fresh, ik/sigma_min, status/<stage>
-/// and, with the SEIKO solver,
-///   seiko/q/<joint>, seiko/tau/<joint>, seiko/lambda/x|y|z (in the contact frame C),
-///   seiko/target_n (the operator's), seiko/request_n (with the force loop), seiko/measured_n,
-///   seiko/contact, seiko/depth_m, seiko/residual_n_m
+/// and then the columns the pipeline's IK stage declares (PipelineIk::LogColumns; with the SEIKO
+/// solver seiko/q/<joint>, seiko/tau/<joint>, seiko/lambda/x|y|z, seiko/target_n, ...).
 
 #include <string>
 #include <vector>
@@ -22,8 +20,8 @@ namespace teleop::app {
 
 class TickLog {
  public:
-  /// `seiko`: add the SEIKO columns.
-  explicit TickLog(const SerialChain& chain, bool seiko = false);
+  /// `ik`: the pipeline's IK stage, whose columns follow (it must outlive the log); null: none.
+  explicit TickLog(const SerialChain& chain, const PipelineIk* ik = nullptr);
 
   const std::vector<std::string>& columns() const { return columns_; }
   /// Fills `row` (columns().size() values) for one tick. Allocation-free.
@@ -32,7 +30,7 @@ class TickLog {
 
  private:
   std::vector<std::string> columns_;
-  bool seiko_{false};
+  const PipelineIk* ik_{nullptr};
 };
 
 }  // namespace teleop::app

@@ -8,6 +8,7 @@
 
 #include "app/hardware/serial_port.h"
 #include "app/model/source_tree.h"
+#include "app/run/figure_catalog.h"
 
 namespace teleop::app {
 namespace {
@@ -403,49 +404,7 @@ void ReadVariants(const YAML::Node& root, const std::string& file, Scenario* s) 
 
 }  // namespace
 
-const std::vector<std::string>& KnownMetrics() {
-  static const std::vector<std::string> metrics = {
-      "real_time_factor",
-      "tracking.rmse_m",
-      "tracking.max_m",
-      "tracking.rmse_after_1s_m",
-      "contact.first_contact_s",
-      "contact.max_force_n",
-      "contact.ticks",
-      "feedback.max_force_n",
-      "feedback.free_space_rms_n",
-      "feedback.raw_free_space_rms_n",
-      "feedback.contact_mean_n",
-      "feedback.saturated_ticks",
-      "feedback.rise_after_contact_s",
-      "feedback.final_n",
-      "filter.raw_jitter_m",
-      "filter.filtered_jitter_m",
-      "filter.lag_s",
-      "timing.tick_us_p50",
-      "timing.tick_us_p99",
-      "seiko.max_residual_n_m",
-      "seiko.max_torque_ratio",
-      "seiko.max_effort_ratio",
-      "seiko.qp_failures",
-      "seiko.contact_s",
-      "seiko.max_target_n",
-      "seiko.steady_ticks",
-      "seiko.steady_force_error_n",
-      "seiko.steady_force_excess_n",
-      "udp.received",
-      "udp.accepted",
-      "udp.malformed",
-      "udp.out_of_order",
-      "udp.stale",
-      "udp.empty",
-      "udp.receive_errors",
-      "udp.forces_sent",
-      "udp.send_errors",
-      "pacer.overruns",
-  };
-  return metrics;
-}
+const std::vector<std::string>& KnownMetrics() { return FigureCatalog(); }
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path);

@@ -37,7 +37,8 @@ RecordedTrace::RecordedTrace(const std::string& path, const TouchKinematicsParam
   if (table.rows() == 0) throw TraceError(path + ": the trace has no rows");
 
   const TouchKinematics kinematics(touch);
-  samples_.reserve(table.rows());
+  auto samples = std::make_shared<std::vector<StylusSample>>();
+  samples->reserve(table.rows());
   for (std::size_t r = 0; r < table.rows(); ++r) {
     const std::string at = path + ":" + std::to_string(table.line_numbers[r]) + ": ";
     StylusSample s;
@@ -66,20 +67,24 @@ RecordedTrace::RecordedTrace(const std::string& path, const TouchKinematicsParam
       *flag = v == 1.0;
     }
     s.valid = true;
-    samples_.push_back(s);
+    samples->push_back(s);
   }
+  samples_ = std::move(samples);
 }
+
+RecordedTrace::RecordedTrace(std::shared_ptr<const std::vector<StylusSample>> samples)
+    : samples_(std::move(samples)) {}
 
 bool RecordedTrace::Read(double t_s, StylusSample* out) noexcept {
   // no sample before the recording starts or after it ends
-  if (!(t_s >= samples_.front().t_s && t_s <= samples_.back().t_s)) {
+  if (!(t_s >= samples_->front().t_s && t_s <= samples_->back().t_s)) {
     out->valid = false;
     return false;
   }
   // the cursor moves forward in normal replay; rewind if time went back
-  if (samples_[cursor_].t_s > t_s) cursor_ = 0;
-  while (cursor_ + 1 < samples_.size() && samples_[cursor_ + 1].t_s <= t_s) ++cursor_;
-  *out = samples_[cursor_];
+  if ((*samples_)[cursor_].t_s > t_s) cursor_ = 0;
+  while (cursor_ + 1 < samples_->size() && (*samples_)[cursor_ + 1].t_s <= t_s) ++cursor_;
+  *out = (*samples_)[cursor_];
   return true;
 }
 

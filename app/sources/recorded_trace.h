@@ -12,6 +12,7 @@
 /// the first row and after the last one there is no sample, so the pipeline treats the input as
 /// stale (arm holds, force zero).
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,16 +26,23 @@ class RecordedTrace final : public StylusSource {
  public:
   /// Loads and checks the whole file. Throws TraceError naming the file, the line and the column.
   explicit RecordedTrace(const std::string& path, const TouchKinematicsParams& touch = {});
+  /// Replays samples loaded once (by another RecordedTrace) and shared with other replays: no file
+  /// is read. `samples` must be non-null and non-empty.
+  explicit RecordedTrace(std::shared_ptr<const std::vector<StylusSample>> samples);
 
   bool Read(double t_s, StylusSample* out) noexcept override;
 
-  std::size_t size() const { return samples_.size(); }
-  double start_s() const { return samples_.front().t_s; }
-  double end_s() const { return samples_.back().t_s; }
-  const std::vector<StylusSample>& samples() const { return samples_; }
+  std::size_t size() const { return samples_->size(); }
+  double start_s() const { return samples_->front().t_s; }
+  double end_s() const { return samples_->back().t_s; }
+  const std::vector<StylusSample>& samples() const { return *samples_; }
+  /// The samples, to share with another replay of the same trace.
+  const std::shared_ptr<const std::vector<StylusSample>>& shared_samples() const {
+    return samples_;
+  }
 
  private:
-  std::vector<StylusSample> samples_;
+  std::shared_ptr<const std::vector<StylusSample>> samples_;
   std::size_t cursor_{0};
 };
 

@@ -13,7 +13,7 @@
 #include "app/cli/cli.h"
 #include "app/hardware/dynamixel_control_table.h"
 #include "app/model/urdf_chain_loader.h"
-#include "app/run/run_rig.h"
+#include "app/run/rig_model.h"
 #include "app/scenario/scenario_loader.h"
 #include "tests/support/dynamixel_emulator.h"
 #include "tests/support/run_cli.h"
@@ -94,7 +94,7 @@ TEST(DynamixelRunTest, AHardwareRunOnTheEmulatedBusWritesWhatASimulatedRunWrites
   const std::string summary = Slurp(hw_out + "/summary.json");
   // the same figures, plus the wall-clock pacer's group that every live run has
   std::vector<std::string> live = Keys(Slurp(sim_out + "/summary.json"));
-  live.insert(std::find(live.begin(), live.end(), "variants"), {"pacer", "overruns"});
+  live.insert(std::find(live.begin(), live.end(), "warnings"), {"pacer", "overruns"});
   EXPECT_EQ(Keys(summary), live);
   EXPECT_EQ(Number(summary, "ticks"), 300.0);
   // paced on the wall clock: the run cannot be faster than real time
@@ -113,22 +113,25 @@ TEST(DynamixelRunTest, TheRealArmTakesItsServoModelFromTheMjcf) {
   DynamixelEmulator emulator(StartingWhereTheScenarioSays());
   Scenario scenario =
       LoadScenario(path, {"robot.backend=hardware", "robot.port=" + emulator.port()});
-  const SerialChain chain = LoadUrdfChain(scenario.robot.urdf);
   {
     // read from the scene's actuators and joints, never simulated
-    const RunRig rig = MakeRunRig(scenario, chain);
-    EXPECT_EQ(rig.world, nullptr);
-    EXPECT_EQ(rig.servo_stiffness_n_m_per_rad, kVx300sServoStiffness_n_m_per_rad);
-    EXPECT_EQ(rig.servo_damping_n_m_s_per_rad, kVx300sServoDamping_n_m_s_per_rad);
+    const std::shared_ptr<const RigModel> rig = RigModel::Build(scenario);
+    EXPECT_EQ(rig->mj_model(), nullptr);
+    const RobotTable& table = rig->robot_table();
+    EXPECT_EQ(table.servo_stiffness_n_m_per_rad, kVx300sServoStiffness_n_m_per_rad);
+    EXPECT_EQ(table.servo_damping_n_m_s_per_rad, kVx300sServoDamping_n_m_s_per_rad);
     // models/vx300s/vx300s.xml: XM540-W270 48.80 N·m/rad, two on shoulder and elbow, XM430 18.88
-    EXPECT_EQ(rig.servo_stiffness_n_m_per_rad[1], 97.60);
-    EXPECT_EQ(rig.servo_damping_n_m_s_per_rad[5], 0.851);
+    EXPECT_EQ(table.servo_stiffness_n_m_per_rad[1], 97.60);
+    EXPECT_EQ(table.servo_damping_n_m_s_per_rad[5], 0.851);
+    // the pipeline gets the same servo model
+    EXPECT_EQ(rig->pipeline_config().servo_stiffness_n_m_per_rad,
+              table.servo_stiffness_n_m_per_rad);
   }
   // without a model the same numbers come from the constants
   scenario.robot.model.clear();
-  const RunRig rig = MakeRunRig(scenario, chain);
-  EXPECT_EQ(rig.servo_stiffness_n_m_per_rad, kVx300sServoStiffness_n_m_per_rad);
-  EXPECT_EQ(rig.servo_damping_n_m_s_per_rad, kVx300sServoDamping_n_m_s_per_rad);
+  const std::shared_ptr<const RigModel> rig = RigModel::Build(scenario);
+  EXPECT_EQ(rig->robot_table().servo_stiffness_n_m_per_rad, kVx300sServoStiffness_n_m_per_rad);
+  EXPECT_EQ(rig->robot_table().servo_damping_n_m_s_per_rad, kVx300sServoDamping_n_m_s_per_rad);
 }
 
 TEST(DynamixelRunTest, AMissingPortExitsThreeNamingThePath) {

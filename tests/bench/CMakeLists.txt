@@ -47,3 +47,8 @@ target_link_libraries(seiko_bench PRIVATE teleop_app teleop_ipopt_support benchm
 add_executable(qp_bench qp_bench.cc)
 target_link_libraries(qp_bench PRIVATE teleop_core teleop_ipopt_support benchmark::benchmark
   teleop_warnings)
+
+# a run's Session from a loaded RigModel (issue bar: <= 1 ms) vs building the model:
+#   build/tests/bench/session_bench
+add_executable(session_bench session_bench.cc)
+target_link_libraries(session_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)

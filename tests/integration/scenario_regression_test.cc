@@ -196,21 +196,60 @@ TEST(ScenarioRegressionTest, OutputsAreCompleteAndTheResolvedScenarioReloads) {
   EXPECT_EQ(ResolvedYaml(reloaded), resolved);
 }
 
-TEST(ScenarioRegressionTest, AFailedRunLeavesNothingThatLooksComplete) {
-  // a first, good run fills the directory; a second one that fails must not leave its outputs
+TEST(ScenarioRegressionTest, AFailedRunLeavesTheEarlierResultAsItWas) {
+  // a first, good run fills the directory; a second one that fails must neither leave its own
+  // outputs nor delete the earlier, complete result
   RunShipped("free_motion", "failing");
   const std::string dir = OutDir("failing");
   ASSERT_TRUE(std::filesystem::exists(dir + "/summary.json"));
+  const std::string summary = Slurp(dir + "/summary.json"), log = Slurp(dir + "/log.csv");
   Scenario scenario = LoadScenario(ScenarioPath("free_motion"));
-  scenario.robot.backend = RobotBackendKind::kHardware;  // no arm attached here: fails after the directory is set up
+  scenario.robot.backend = RobotBackendKind::kHardware;  // no arm at this path: fails after the
+  scenario.robot.port = dir + "/no_such_tty";           // output directory is set up
   RunOptions options;
   options.out_dir = dir;
   options.plots = false;
   EXPECT_ANY_THROW(RunScenario(scenario, options));
+  EXPECT_EQ(Slurp(dir + "/summary.json"), summary);
+  EXPECT_EQ(Slurp(dir + "/log.csv"), log);
   for (const char* file : {"log.csv", "summary.json", "scenario.resolved.yaml"}) {
-    EXPECT_FALSE(std::filesystem::exists(dir + "/" + file)) << file;
     EXPECT_FALSE(std::filesystem::exists(dir + "/" + file + ".partial")) << file;
   }
+}
+
+TEST(ScenarioRegressionTest, AFailedRunRemovesTheOutputFolderItCreated) {
+  Scenario scenario = LoadScenario(ScenarioPath("free_motion"));
+  scenario.robot.backend = RobotBackendKind::kHardware;
+  const std::string parent = OutDir("created_by_a_failed_run");
+  scenario.robot.port = ::testing::TempDir() + "/no_such_tty";
+  RunOptions options;
+  options.out_dir = parent + "/nested/out";
+  options.plots = false;
+  EXPECT_ANY_THROW(RunScenario(scenario, options));
+  EXPECT_FALSE(std::filesystem::exists(parent));
+}
+
+TEST(ScenarioRegressionTest, RecordTraceCreatesItsParentFoldersAndReplays) {
+  RunOptions options;
+  options.write_outputs = false;
+  options.trace_path = OutDir("trace_parents") + "/a/b/trace.csv";
+  RunScenario(LoadScenario(ScenarioPath("free_motion"), {"duration_s=0.2"}), options);
+  TimeSeriesCsv trace;
+  ASSERT_EQ(ReadTimeSeriesCsv(options.trace_path, &trace), "");
+  EXPECT_EQ(trace.rows(), 200u);
+}
+
+TEST(ScenarioRegressionTest, ARunRemovesTheEarlierOutputsItDoesNotProduce) {
+  const std::string dir = OutDir("stale_plots");
+  RunOptions options;
+  options.out_dir = dir;
+  options.plots = true;
+  RunScenario(LoadScenario(ScenarioPath("free_motion"), {"duration_s=0.3"}), options);
+  ASSERT_TRUE(std::filesystem::exists(dir + "/plots/force.png"));
+  options.plots = false;
+  RunScenario(LoadScenario(ScenarioPath("free_motion"), {"duration_s=0.3"}), options);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/plots/force.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/summary.json"));
 }
 
 TEST(ScenarioRegressionTest, LiveTelemetryArrivesOnLoopbackWhileTheRunGoesOn) {

@@ -1,0 +1,19 @@
+#pragma once
+/// Ctrl-C for a run: SIGINT and SIGTERM only count, in one async-signal-safe flag; the tick loop
+/// reads it once per tick (RunOptions::interrupts) and ends the run the orderly way (the arm
+/// holds, the stylus force goes to zero, what ran is written and marked interrupted). A second
+/// signal abandons the plots and the video still to be finished.
+
+#include <csignal>
+
+namespace teleop::app {
+
+/// The exit code of a run ended by a signal (128 + SIGINT, as shells report it).
+inline constexpr int kExitInterrupted = 130;
+
+/// Installs the handler for SIGINT and SIGTERM (system calls restart after it).
+void InstallInterruptHandler();
+/// The count the handler increments (0 until a signal arrives).
+const volatile std::sig_atomic_t* InterruptCount();
+
+}  // namespace teleop::app

@@ -1,0 +1,226 @@
+#include "app/run/tick_sinks.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace teleop::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+Figures Named(const std::vector<std::string>& names, std::initializer_list<double> values) {
+  Figures figures;
+  std::size_t i = 0;
+  for (double v : values) figures.push_back({names[i++], v});
+  return figures;
+}
+
+void Append(const Figures& figures, RunReport* report) {
+  report->figures.insert(report->figures.end(), figures.begin(), figures.end());
+}
+
+std::string Format(const char* format, double a, double b = 0.0) {
+  char text[160];
+  std::snprintf(text, sizeof(text), format, a, b);
+  return text;
+}
+
+}  // namespace
+
+// ---- clock ---------------------------------------------------------------------------------
+
+void ClockSink::Start(const RobotState& /*robot*/) { start_ = Clock::now(); }
+
+void ClockSink::OnTick(const TickView& tick) {
+  ++ticks_;
+  simulated_s_ = tick.t_s + tick.dt_s;
+}
+
+const std::vector<std::string>& ClockSink::FigureNames() {
+  static const std::vector<std::string> names = {"ticks", "wall_s", "real_time_factor"};
+  return names;
+}
+
+void ClockSink::Finish(RunReport* report) {
+  const double wall_s = std::chrono::duration<double>(Clock::now() - start_).count();
+  Append(Named(FigureNames(),
+               {static_cast<double>(ticks_), wall_s, wall_s > 0 ? simulated_s_ / wall_s : 0.0}),
+         report);
+}
+
+// ---- metrics -------------------------------------------------------------------------------
+
+MetricsSink::MetricsSink(double haptic_hz, const SyntheticTrace* intention, double stale_after_s)
+    : metrics_(haptic_hz), intention_(intention), stale_after_s_(stale_after_s) {}
+
+void MetricsSink::OnTick(const TickView& tick) {
+  const PipelineOutput& out = *tick.out;
+  const RobotState& state = *tick.robot;
+  metrics_.AddStepTime(tick.step_us);
+  TickRecord record;
+  record.t_s = tick.t_s;
+  record.p_target_B = out.X_BE_target.translation();
+  record.p_ee_B = state.X_BE.translation();
+  record.in_contact = state.in_contact;
+  record.f_contact_B = state.f_contact_B;
+  record.f_D = out.f_D;
+  record.f_D_raw = out.f_D_raw;
+  record.saturated = out.saturated;
+  record.fresh = out.fresh;
+  record.p_stylus_D = tick.sample->p_DS;
+  record.p_filtered_D = out.p_DS_filtered;
+  if (intention_ != nullptr) {
+    record.has_intended = true;
+    record.p_intended_D = intention_->IntendedPosition(tick.t_s);
+  }
+  metrics_.Add(record);
+}
+
+void MetricsSink::Finish(RunReport* report) {
+  Append(metrics_.Finish(), report);
+  const long ticks = metrics_.ticks();
+  if (ticks > 0 && metrics_.stale_ticks() > kStaleWarningFraction * ticks) {
+    report->warnings.push_back(
+        Format("input: %.1f %% of the ticks were stale (no usable stylus sample younger than "
+               "master.stale_after_s = %g s): the arm held and the force was zero on them",
+               100.0 * metrics_.stale_ticks() / ticks, stale_after_s_));
+  }
+}
+
+// ---- SEIKO ---------------------------------------------------------------------------------
+
+SeikoSink::SeikoSink(const JointVector& effort_n_m, double torque_limit_fraction, double haptic_hz)
+    : metrics_(effort_n_m, torque_limit_fraction, haptic_hz) {}
+
+void SeikoSink::OnTick(const TickView& tick) { metrics_.Add(*tick.out, *tick.robot); }
+
+void SeikoSink::Finish(RunReport* report) { Append(metrics_.Finish(), report); }
+
+// ---- log, telemetry, trace -----------------------------------------------------------------
+
+LogSink::LogSink(const TickLog& tick_log, CsvLogWriter* log, int log_every)
+    : tick_log_(tick_log), log_(log), log_every_(log_every), row_(tick_log.columns().size()) {}
+
+void LogSink::OnTick(const TickView& tick) {
+  if (tick.index % log_every_ != 0) return;
+  tick_log_.Fill(*tick.sample, *tick.robot, *tick.out, row_.data());
+  log_->WriteRow(row_.data(), row_.size());
+}
+
+TelemetrySink::TelemetrySink(const TickLog& tick_log, UdpTelemetry* telemetry)
+    : tick_log_(tick_log), telemetry_(telemetry), row_(tick_log.columns().size()) {}
+
+void TelemetrySink::OnTick(const TickView& tick) {
+  tick_log_.Fill(*tick.sample, *tick.robot, *tick.out, row_.data());
+  telemetry_->Send(row_.data());
+}
+
+const std::vector<std::string>& TelemetrySink::FigureNames() {
+  static const std::vector<std::string> names = {"telemetry.sent", "telemetry.dropped"};
+  return names;
+}
+
+void TelemetrySink::Finish(RunReport* report) {
+  Append(Named(FigureNames(), {static_cast<double>(telemetry_->sent()),
+                               static_cast<double>(telemetry_->dropped())}),
+         report);
+}
+
+std::vector<std::string> TraceSink::Columns() { return {"t", "x", "y", "z", "clutch", "button2"}; }
+
+void TraceSink::OnTick(const TickView& tick) {
+  const StylusSample& s = *tick.sample;
+  if (!s.valid) return;
+  const double values[] = {s.t_s,      s.p_DS.x(),           s.p_DS.y(),
+                           s.p_DS.z(), s.clutch ? 1.0 : 0.0, s.button2 ? 1.0 : 0.0};
+  trace_->WriteRow(values, 6);
+}
+
+// ---- video ---------------------------------------------------------------------------------
+
+VideoSink::VideoSink(MujocoWorld* world, const RenderConfig& config, double duration_s,
+                     const std::string& path)
+    : video_(std::make_unique<VideoRecording>(world, config, path)),
+      last_frame_t_s_(duration_s - 0.5 / config.fps) {
+  decorations_.show_target = true;
+  decorations_.show_contact = true;
+}
+
+void VideoSink::Start(const RobotState& robot) {
+  // the first frame at t = 0
+  decorations_.p_target_B = decorations_.p_contact_B = robot.X_BE.translation();
+  video_->Update(0.0, decorations_);
+}
+
+void VideoSink::OnTick(const TickView& tick) {
+  const double t = tick.t_s + tick.dt_s;
+  if (t > last_frame_t_s_) return;
+  decorations_.t_s = t;
+  decorations_.p_target_B = tick.out->X_BE_target.translation();
+  decorations_.p_contact_B = tick.robot->X_BE.translation();
+  decorations_.f_contact_B = tick.robot->f_contact_B;
+  decorations_.feedback_n = tick.out->f_D.norm();
+  video_->Update(t, decorations_);
+}
+
+const std::vector<std::string>& VideoSink::FigureNames() {
+  static const std::vector<std::string> names = {"render.frames", "render.fps"};
+  return names;
+}
+
+void VideoSink::Finish(RunReport* report) {
+  const double render_s = video_->render_wall_s();
+  Append(Named(FigureNames(), {static_cast<double>(video_->frames()),
+                               render_s > 0 ? video_->frames() / render_s : 0.0}),
+         report);
+}
+
+void VideoSink::Complete(bool abandon) {
+  if (abandon) {
+    video_.reset();  // the encoder stops and removes its partial file
+    return;
+  }
+  video_->Finish();
+}
+
+// ---- progress ------------------------------------------------------------------------------
+
+ProgressSink::ProgressSink(std::ostream* terminal, const std::string& name, double duration_s)
+    : terminal_(terminal), name_(name), duration_s_(duration_s) {}
+
+void ProgressSink::Start(const RobotState& /*robot*/) { start_ = last_ = Clock::now(); }
+
+void ProgressSink::OnTick(const TickView& tick) {
+  const Clock::time_point now = Clock::now();
+  if (now - last_ <= std::chrono::milliseconds(200)) return;
+  last_ = now;
+  const double t = tick.t_s;
+  const double wall = std::chrono::duration<double>(now - start_).count();
+  const double rate = wall > 0 ? t / wall : 0.0;
+  const double eta = rate > 0 ? (duration_s_ - t) / rate : 0.0;
+  const int filled = static_cast<int>(20.0 * t / duration_s_);
+  char line[200];
+  std::snprintf(line, sizeof(line),
+                "\r[%s] [%-20.*s] %6.2f / %.2f s  %5.1fx real time  ETA %4.1f s ", name_.c_str(),
+                filled, "####################", t, duration_s_, rate, eta);
+  *terminal_ << line << std::flush;
+}
+
+void ProgressSink::Finish(RunReport* /*report*/) {
+  *terminal_ << "\r" << std::string(60, ' ') << "\r" << std::flush;
+}
+
+// ---- live devices --------------------------------------------------------------------------
+
+void DeviceSink::Finish(RunReport* report) {
+  const Figures figures = session_->DeviceFigures();
+  Append(figures, report);
+  const double received = FigureValue(figures, "udp.received");
+  if (received == 0.0) {
+    const UdpStylusConfig& udp = session_->model().scenario().master.udp;
+    report->warnings.push_back("master.udp: no datagram arrived on " + udp.address + ":" +
+                               std::to_string(udp.port) + " during the run");
+  }
+}
+
+}  // namespace teleop::app

@@ -1,0 +1,157 @@
+#pragma once
+/// The tick sinks of a run (app/run/tick_sink.h), each with the figures it can write:
+///
+///   ClockSink        ticks, wall_s, real_time_factor
+///   MetricsSink      RunMetrics (tracking, contact, feedback, filter, timing, input); warns when
+///                    more than 5 % of the ticks were stale
+///   SeikoSink        SeikoMetrics (seiko.*)
+///   LogSink          log.csv, one row every log_every ticks (TickLog's columns); no figures
+///   TelemetrySink    the log row as a UDP datagram (telemetry.sent, telemetry.dropped)
+///   TraceSink        the stylus samples as a recorded trace; no figures
+///   VideoSink        video.mp4 (render.frames, render.fps); encoded by Complete()
+///   ProgressSink     a progress line on a terminal; no figures
+///   DeviceSink       the live devices' figures (Session::DeviceFigureNames) and the input that
+///                    never arrived (a UDP stylus with no sender)
+
+#include <chrono>
+#include <csignal>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "app/report/csv_log_writer.h"
+#include "app/report/udp_telemetry.h"
+#include "app/run/seiko_metrics.h"
+#include "app/run/session.h"
+#include "app/run/tick_log.h"
+#include "app/run/tick_sink.h"
+#include "app/run/video_recording.h"
+
+namespace teleop::app {
+
+/// A run with more stale ticks than this says so (summary warnings, the screen).
+inline constexpr double kStaleWarningFraction = 0.05;
+
+class ClockSink final : public TickSink {
+ public:
+  void Start(const RobotState& robot) override;
+  void OnTick(const TickView& tick) override;
+  void Finish(RunReport* report) override;
+  static const std::vector<std::string>& FigureNames();
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+  long ticks_{0};
+  double simulated_s_{0.0};
+};
+
+class MetricsSink final : public TickSink {
+ public:
+  /// `intention`: the synthetic intention for the filter figures, or null. `stale_after_s` names
+  /// the limit in the warning.
+  MetricsSink(double haptic_hz, const SyntheticTrace* intention, double stale_after_s);
+  void OnTick(const TickView& tick) override;
+  void Finish(RunReport* report) override;
+  static const std::vector<std::string>& FigureNames() { return RunMetrics::FigureNames(); }
+
+ private:
+  RunMetrics metrics_;
+  const SyntheticTrace* intention_;
+  double stale_after_s_;
+};
+
+class SeikoSink final : public TickSink {
+ public:
+  SeikoSink(const JointVector& effort_n_m, double torque_limit_fraction, double haptic_hz);
+  void OnTick(const TickView& tick) override;
+  void Finish(RunReport* report) override;
+  static const std::vector<std::string>& FigureNames() { return SeikoMetrics::FigureNames(); }
+
+ private:
+  SeikoMetrics metrics_;
+};
+
+class LogSink final : public TickSink {
+ public:
+  /// `log` must outlive the sink; its columns are `tick_log`'s.
+  LogSink(const TickLog& tick_log, CsvLogWriter* log, int log_every);
+  void OnTick(const TickView& tick) override;
+
+ private:
+  const TickLog& tick_log_;
+  CsvLogWriter* log_;
+  int log_every_;
+  std::vector<double> row_;
+};
+
+class TelemetrySink final : public TickSink {
+ public:
+  TelemetrySink(const TickLog& tick_log, UdpTelemetry* telemetry);
+  void OnTick(const TickView& tick) override;
+  void Finish(RunReport* report) override;
+  static const std::vector<std::string>& FigureNames();
+
+ private:
+  const TickLog& tick_log_;
+  UdpTelemetry* telemetry_;
+  std::vector<double> row_;
+};
+
+class TraceSink final : public TickSink {
+ public:
+  /// Columns t, x, y, z, clutch, button2 (RecordedTrace reads them back).
+  static std::vector<std::string> Columns();
+  explicit TraceSink(CsvLogWriter* trace) : trace_(trace) {}
+  void OnTick(const TickView& tick) override;
+
+ private:
+  CsvLogWriter* trace_;
+};
+
+class VideoSink final : public TickSink {
+ public:
+  /// Sets up the recording of `world` into `path`. Throws RenderError.
+  VideoSink(MujocoWorld* world, const RenderConfig& config, double duration_s,
+            const std::string& path);
+  void Start(const RobotState& robot) override;
+  void OnTick(const TickView& tick) override;
+  /// The figures; the file is completed by Complete().
+  void Finish(RunReport* report) override;
+  /// Encodes the rest and moves video.mp4 into place; `abandon`: drop it instead (no file).
+  /// Throws RenderError.
+  void Complete(bool abandon);
+  static const std::vector<std::string>& FigureNames();
+
+ private:
+  std::unique_ptr<VideoRecording> video_;
+  double last_frame_t_s_;
+  FrameDecorations decorations_;
+};
+
+class ProgressSink final : public TickSink {
+ public:
+  ProgressSink(std::ostream* terminal, const std::string& name, double duration_s);
+  void Start(const RobotState& robot) override;
+  void OnTick(const TickView& tick) override;
+  void Finish(RunReport* report) override;
+
+ private:
+  std::ostream* terminal_;
+  std::string name_;
+  double duration_s_;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+class DeviceSink final : public TickSink {
+ public:
+  explicit DeviceSink(const Session* session) : session_(session) {}
+  void OnTick(const TickView& /*tick*/) override {}
+  void Finish(RunReport* report) override;
+  static const std::vector<std::string>& FigureNames() { return Session::DeviceFigureNames(); }
+
+ private:
+  const Session* session_;
+};
+
+}  // namespace teleop::app

@@ -1,0 +1,187 @@
+// Ctrl-C: a child `teleop run` (the built binary) is signalled mid-run, in simulation and against
+// the emulated Dynamixel bus. The loop stops at the next tick, the arm holds, and what ran is kept
+// under the final names, marked interrupted; the exit code is 130.
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "app/io/time_series_csv.h"
+#include "app/model/source_tree.h"
+#include "tests/support/dynamixel_emulator.h"
+#include "tests/support/temp_file.h"
+
+namespace teleop::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// `teleop` with `args`, stdout and stderr into files in `dir`
+pid_t Spawn(const std::vector<std::string>& args, const std::string& dir) {
+  fs::create_directories(dir);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int out = open((dir + "/stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open((dir + "/stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(out, STDOUT_FILENO);
+    dup2(err, STDERR_FILENO);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(TELEOP_BINARY));
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(TELEOP_BINARY, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// waits until the run's log has grown past `bytes` (the loop is running)
+bool WaitForLog(const std::string& out_dir, std::uintmax_t bytes) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  std::error_code error;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::file_size(out_dir + "/log.csv.partial", error) > bytes && !error) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+int WaitForExit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+}
+
+double Number(const std::string& json, const std::string& key) {
+  const std::size_t at = json.find("\"" + key + "\": ");
+  return at == std::string::npos ? -1.0 : std::stod(json.substr(at + key.size() + 4));
+}
+
+// every file of the folder is complete: none is partial
+void ExpectNoPartialFile(const std::string& dir) {
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
+  }
+}
+
+void ExpectAnInterruptedResult(const std::string& out, double duration_s) {
+  for (const char* file : {"log.csv", "summary.json", "scenario.resolved.yaml"}) {
+    EXPECT_TRUE(fs::exists(out + "/" + file)) << file;
+  }
+  ExpectNoPartialFile(out);
+  const std::string summary = Slurp(out + "/summary.json");
+  EXPECT_NE(summary.find("\"interrupted\": true"), std::string::npos) << summary;
+  const double ticks = Number(summary, "ticks");
+  EXPECT_GT(ticks, 10.0);
+  EXPECT_LT(ticks, duration_s * 1000.0);
+  // the log holds exactly the ticks that ran, and the figures are theirs
+  TimeSeriesCsv log;
+  ASSERT_EQ(ReadTimeSeriesCsv(out + "/log.csv", &log), "");
+  EXPECT_EQ(static_cast<double>(log.rows()), ticks);
+}
+
+TEST(InterruptTest, SigintStopsASimulatedRunAndKeepsWhatRan) {
+  const std::string dir = ::testing::TempDir() + "/interrupt_sim";
+  const std::string out = dir + "/out";
+  const pid_t pid = Spawn({"run", SourceTreeRoot() + "/scenarios/box_press.yaml", "--out", out,
+                           "--quiet", "--no-plots", "--set", "duration_s=600"},
+                          dir);
+  ASSERT_TRUE(WaitForLog(out, 200000)) << Slurp(dir + "/stderr");
+  kill(pid, SIGINT);
+  EXPECT_EQ(WaitForExit(pid), 130) << Slurp(dir + "/stderr");
+  ExpectAnInterruptedResult(out, 600.0);
+  EXPECT_NE(Slurp(dir + "/stdout").find("interrupted after"), std::string::npos);
+}
+
+TEST(InterruptTest, AnEarlierResultStaysUntilTheNewOneIsCommitted) {
+  // a complete earlier result, then an interrupted run: the new files replace the old ones whole
+  const std::string dir = ::testing::TempDir() + "/interrupt_replace";
+  const std::string out = dir + "/out";
+  const std::string scenario = SourceTreeRoot() + "/scenarios/free_motion.yaml";
+  ASSERT_EQ(WaitForExit(Spawn({"run", scenario, "--out", out, "--quiet", "--no-plots", "--set",
+                               "duration_s=0.5"},
+                              dir)),
+            0);
+  const std::string earlier = Slurp(out + "/summary.json");
+  const pid_t pid = Spawn({"run", scenario, "--out", out, "--quiet", "--set", "duration_s=600"},
+                          dir);
+  ASSERT_TRUE(WaitForLog(out, 200000));
+  // while the new run goes on, the earlier result is still there, whole
+  EXPECT_EQ(Slurp(out + "/summary.json"), earlier);
+  // a second signal while the plots are drawn drops them (the log of ~20 s of ticks takes gnuplot
+  // a while to read)
+  ASSERT_TRUE(WaitForLog(out, 8000000));
+  kill(pid, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!fs::exists(out + "/plots/force.png.partial") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_TRUE(fs::exists(out + "/plots/force.png.partial"));
+  kill(pid, SIGTERM);
+  EXPECT_EQ(WaitForExit(pid), 130) << Slurp(dir + "/stderr");
+  ExpectAnInterruptedResult(out, 600.0);
+  EXPECT_FALSE(fs::exists(out + "/plots/force.png"));
+  EXPECT_NE(Slurp(out + "/summary.json"), earlier);
+}
+
+TEST(InterruptTest, SigtermOnTheRealArmHoldsItWithTorqueOn) {
+  // the emulated arm does not move on its own (manual clock): every goal the run streams differs
+  // from where the arm is, so only a hold writes the present position back as the goal
+  testing::DynamixelEmulatorOptions options;
+  options.manual_clock = true;
+  options.q_initial << 0, -0.543559, 0.935556, 0, -0.391997, 0;
+  testing::DynamixelEmulator emulator(options);
+  const std::string scenario = testing::WriteTempFile("interrupt_dxl.yaml", R"(name: dxl_interrupt
+duration_s: 600
+robot:
+  q_initial: [0, -0.543559, 0.935556, 0, -0.391997, 0]
+  timeout_s: 0.05
+master:
+  source: synthetic
+  synthetic: {kind: circle, radius_m: 0.05, frequency_hz: 0.5, axis: [0, 0, 1]}
+ik: {k_t_per_s: 20, k_r_per_s: 20}
+)");
+  const std::string dir = ::testing::TempDir() + "/interrupt_dxl";
+  const std::string out = dir + "/out";
+  const pid_t pid = Spawn({"run", scenario, "--out", out, "--quiet", "--no-plots", "--backend",
+                           "hardware", "--set", "robot.port=" + emulator.port()},
+                          dir);
+  ASSERT_TRUE(WaitForLog(out, 100000)) << Slurp(dir + "/stderr");
+  const int kArmIds[] = {1, 2, 4, 6, 7, 8};
+  // the run commands motion the arm has not made
+  int differing = 0;
+  for (int id : kArmIds) {
+    differing += static_cast<std::int32_t>(emulator.Register(id, app::kDxlGoalPosition)) !=
+                 emulator.PresentPosition(id);
+  }
+  EXPECT_GT(differing, 0);
+  kill(pid, SIGTERM);
+  EXPECT_EQ(WaitForExit(pid), 130) << Slurp(dir + "/stderr");
+  emulator.Settle();
+  for (int id : kArmIds) {
+    EXPECT_EQ(static_cast<std::int32_t>(emulator.Register(id, app::kDxlGoalPosition)),
+              emulator.PresentPosition(id))
+        << "servo " << id;
+  }
+  for (int id = 1; id <= 9; ++id) EXPECT_EQ(emulator.Register(id, app::kDxlTorqueEnable), 1u) << id;
+  ExpectAnInterruptedResult(out, 600.0);
+}
+
+}  // namespace
+}  // namespace teleop::app
