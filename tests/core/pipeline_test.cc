@@ -229,5 +229,40 @@ TEST_F(PipelineTest, ValidateNamesTheStage) {
   EXPECT_THROW(TeleopPipeline(bad, chain_), std::invalid_argument);
 }
 
+TEST_F(PipelineTest, TheIkStageIsChosenOnceAndDeclaresItsLogColumns) {
+  TeleopPipeline rrmc(config_, chain_);
+  EXPECT_NE(dynamic_cast<const ResolvedRatePipelineIk*>(&rrmc.ik()), nullptr);
+  EXPECT_TRUE(rrmc.ik().LogColumns(chain_).empty());
+  PipelineConfig seiko_config = config_;
+  seiko_config.ik_solver = IkSolverKind::kSeiko;
+  TeleopPipeline seiko(seiko_config, chain_);
+  ASSERT_NE(dynamic_cast<const SeikoPipelineIk*>(&seiko.ik()), nullptr);
+  const std::vector<std::string> columns = seiko.ik().LogColumns(chain_);
+  ASSERT_EQ(columns.size(), 21u);
+  EXPECT_EQ(columns.front(), "seiko/q/" + chain_.joint(0).name);
+  // one SEIKO tick fills exactly its columns: q_d first, the residual last
+  seiko.Reset(0.0, StateAt(chain_, 0.0, kStart));
+  PipelineOutput out;
+  seiko.Step(1e-3, SampleAt(1e-3, Eigen::Vector3d::Zero()), StateAt(chain_, 1e-3, kStart), &out);
+  std::vector<double> row(columns.size() + 1, -7.0);
+  EXPECT_EQ(seiko.ik().FillLog(out, row.data()), row.data() + columns.size());
+  EXPECT_EQ(row[0], out.seiko.q_d[0]);
+  EXPECT_EQ(row[columns.size() - 1], out.seiko.equilibrium_residual_n_m);
+  EXPECT_EQ(row.back(), -7.0);
+}
+
+TEST_F(PipelineTest, TheGoalIsTheIkStatePlusTheStagesFeedForward) {
+  // the goal is q + K⁻¹·FeedForwardTorque(q) (the reference chain is massless: SEIKO's τ_d
+  // would be zero too, so the check is on the resolved-rate stage)
+  config_.servo_stiffness_n_m_per_rad = JointVector::Constant(50.0);
+  TeleopPipeline pipeline(config_, chain_);
+  pipeline.Reset(0.0, StateAt(chain_, 0.0, kStart));
+  PipelineOutput out;
+  pipeline.Step(1e-3, SampleAt(1e-3, Eigen::Vector3d::Zero()), StateAt(chain_, 1e-3, kStart),
+                &out);
+  const JointVector expected = out.q_ik + pipeline.ik().FeedForwardTorque(out.q_ik) / 50.0;
+  EXPECT_TRUE(out.q_goal.isApprox(expected, 1e-12));
+}
+
 }  // namespace
 }  // namespace teleop
