@@ -46,7 +46,6 @@
 
 namespace teleop {
 
-
 struct PipelineConfig {
   bool filter_enabled{true};
   OneEuroParams3 filter;

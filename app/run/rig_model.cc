@@ -141,8 +141,7 @@ std::shared_ptr<const RigModel> RigModel::Build(const Scenario& scenario) {
     const double motion_s = SyntheticTrace(master.synthetic).duration_s();
     if (motion_s > scenario.duration_s) {
       rig->warnings_.push_back("master.synthetic: its phases take " + Seconds(motion_s) +
-                               ", duration_s " + Seconds(scenario.duration_s) +
-                               " cuts them off");
+                               ", duration_s " + Seconds(scenario.duration_s) + " cuts them off");
     }
   }
   return rig;

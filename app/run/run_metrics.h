@@ -79,7 +79,7 @@ class RunMetrics {
   double t_first_{0.0}, t_last_{0.0};
   double raw_ss_{0.0};
   std::vector<Eigen::Vector3d> recent_intended_;  // ring: intention of the last ticks
-  std::vector<double> shift_ss_;                  // Σ |filtered_i − intended_{i−s}|² per shift s
+  std::vector<double> shift_ss_;  // Σ |filtered_i − intended_{i−s}|² per shift s
   // the step-time histogram
   std::vector<long> step_bins_;
   long steps_{0};

@@ -304,8 +304,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
       overrides.insert(overrides.end(), variant.set.begin(), variant.set.end());
       Scenario changed = LoadScenario(scenario.source_path, overrides);
       changed.variants.clear();
-      result.variants.emplace_back(variant.name,
-                                   RunFiguresOnly(RigModel::Build(changed)).figures);
+      result.variants.emplace_back(variant.name, RunFiguresOnly(RigModel::Build(changed)).figures);
     }
   }
 

@@ -50,10 +50,15 @@ void SeikoMetrics::Add(const PipelineOutput& out, const RobotState& robot) {
 }
 
 const std::vector<std::string>& SeikoMetrics::FigureNames() {
-  static const std::vector<std::string> names = {
-      "seiko.max_residual_n_m", "seiko.max_torque_ratio", "seiko.max_effort_ratio",
-      "seiko.qp_failures",      "seiko.contact_s",        "seiko.max_target_n",
-      "seiko.steady_ticks",     "seiko.steady_force_error_n", "seiko.steady_force_excess_n"};
+  static const std::vector<std::string> names = {"seiko.max_residual_n_m",
+                                                 "seiko.max_torque_ratio",
+                                                 "seiko.max_effort_ratio",
+                                                 "seiko.qp_failures",
+                                                 "seiko.contact_s",
+                                                 "seiko.max_target_n",
+                                                 "seiko.steady_ticks",
+                                                 "seiko.steady_force_error_n",
+                                                 "seiko.steady_force_excess_n"};
   return names;
 }
 

@@ -150,8 +150,8 @@ void Session::Stop(double t_s) noexcept {
 
 const std::vector<std::string>& Session::DeviceFigureNames() {
   static const std::vector<std::string> names = {
-      "udp.received", "udp.accepted",       "udp.malformed",   "udp.out_of_order",
-      "udp.stale",    "udp.empty",          "udp.receive_errors", "udp.forces_sent",
+      "udp.received",    "udp.accepted",  "udp.malformed",      "udp.out_of_order",
+      "udp.stale",       "udp.empty",     "udp.receive_errors", "udp.forces_sent",
       "udp.send_errors", "pacer.overruns"};
   return names;
 }
@@ -161,8 +161,9 @@ Figures Session::DeviceFigures() const {
   const std::vector<std::string>& names = DeviceFigureNames();
   if (udp_ != nullptr) {
     const UdpStylusCounters& c = udp_->counters();
-    const std::uint64_t values[] = {c.received, c.accepted,       c.malformed,   c.out_of_order, c.stale,
-                           c.empty,    c.receive_errors, c.forces_sent, c.send_errors};
+    const std::uint64_t values[] = {c.received,       c.accepted,    c.malformed,
+                                    c.out_of_order,   c.stale,       c.empty,
+                                    c.receive_errors, c.forces_sent, c.send_errors};
     for (std::size_t i = 0; i < std::size(values); ++i) {
       figures.push_back({names[i], static_cast<double>(values[i])});
     }

@@ -1,7 +1,7 @@
 #pragma once
-/// The per-tick log: which columns log.csv has (DESIGN §6, SI units, '/'-grouped names that
-/// PlotJuggler and spreadsheets read directly) and how one tick fills them. The only place that
-/// knows the column order.
+/// The per-tick log: which columns log.csv has (README.md, "log.csv"; SI units, '/'-grouped names
+/// that PlotJuggler and spreadsheets read directly) and how one tick fills them. The only place
+/// that knows the column order.
 ///
 ///   t, stylus/x|y|z, stylus_filtered/x|y|z, target/x|y|z, expected/x|y|z, ee/x|y|z,
 ///   q/<joint>, q_cmd/<joint>, contact/fx|fy|fz, contact/in, feedback/x|y|z, feedback_raw/x|y|z,

@@ -67,8 +67,8 @@ void SeikoPipelineIk::Reset(const JointVector& q_ik) noexcept {
 
 Status SeikoPipelineIk::Step(const PipelineIkInput& input, JointVector* q_next,
                              PipelineOutput* out) noexcept {
-  contact_.Update(input.dt_s, *input.robot, input.X_BE_target.translation(),
-                  seiko_.lambda_C().z(), &out->seiko_contact);
+  contact_.Update(input.dt_s, *input.robot, input.X_BE_target.translation(), seiko_.lambda_C().z(),
+                  &out->seiko_contact);
   const Status status = seiko_.Step(input.X_BE_target, out->seiko_contact, &out->seiko);
   *q_next = out->seiko.q_d;
   if (status.ok()) tau_ = out->seiko.tau_d;

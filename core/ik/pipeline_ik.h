@@ -27,7 +27,7 @@ namespace teleop {
 
 /// One IK step's input, from the pipeline.
 struct PipelineIkInput {
-  double dt_s{0.0};                     ///< since the last step, > 0
+  double dt_s{0.0};                       ///< since the last step, > 0
   JointVector q_ik{JointVector::Zero()};  ///< the IK's joint state now [rad]
   Eigen::Isometry3d X_BE_target{Eigen::Isometry3d::Identity()};
   /// The target's feed-forward twist [v; ω] in B (zero when held or clamped).

@@ -47,8 +47,8 @@ TEST(SessionTest, SessionsOfOneModelRunByteIdenticallyToAFreshModel) {
   const std::shared_ptr<const RigModel> model = RigModel::Build(scenario);
   const auto first = Rows(model);
   ASSERT_EQ(first.size(), 3000u);
-  EXPECT_EQ(Rows(model), first);                           // the same model again
-  EXPECT_EQ(Rows(RigModel::Build(scenario)), first);       // a model built anew
+  EXPECT_EQ(Rows(model), first);                      // the same model again
+  EXPECT_EQ(Rows(RigModel::Build(scenario)), first);  // a model built anew
   // and the arm moved: this is not a run that holds still
   EXPECT_NE(first.front(), first.back());
 }

@@ -2,7 +2,8 @@
 // const mjModel, started from the model's settled state, the pipeline, the backends, the stylus)
 // against RigModel::Build (URDF, MJCF, trace, settling), for box_press, recorded_replay (the
 // trace's samples shared) and seiko_press. Issue bar: a session in ≤ 1 ms.
-//   build/tests/bench/session_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/tests/bench/session_bench --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <string>

@@ -2,10 +2,9 @@
 // the emulated Dynamixel bus. The loop stops at the next tick, the arm holds, and what ran is kept
 // under the final names, marked interrupted; the exit code is 130.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <chrono>
 #include <csignal>
@@ -114,13 +113,13 @@ TEST(InterruptTest, AnEarlierResultStaysUntilTheNewOneIsCommitted) {
   const std::string dir = ::testing::TempDir() + "/interrupt_replace";
   const std::string out = dir + "/out";
   const std::string scenario = SourceTreeRoot() + "/scenarios/free_motion.yaml";
-  ASSERT_EQ(WaitForExit(Spawn({"run", scenario, "--out", out, "--quiet", "--no-plots", "--set",
-                               "duration_s=0.5"},
-                              dir)),
+  ASSERT_EQ(WaitForExit(Spawn(
+                {"run", scenario, "--out", out, "--quiet", "--no-plots", "--set", "duration_s=0.5"},
+                dir)),
             0);
   const std::string earlier = Slurp(out + "/summary.json");
-  const pid_t pid = Spawn({"run", scenario, "--out", out, "--quiet", "--set", "duration_s=600"},
-                          dir);
+  const pid_t pid =
+      Spawn({"run", scenario, "--out", out, "--quiet", "--set", "duration_s=600"}, dir);
   ASSERT_TRUE(WaitForLog(out, 200000));
   // while the new run goes on, the earlier result is still there, whole
   EXPECT_EQ(Slurp(out + "/summary.json"), earlier);
@@ -129,7 +128,8 @@ TEST(InterruptTest, AnEarlierResultStaysUntilTheNewOneIsCommitted) {
   ASSERT_TRUE(WaitForLog(out, 8000000));
   kill(pid, SIGTERM);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!fs::exists(out + "/plots/force.png.partial") && std::chrono::steady_clock::now() < deadline) {
+  while (!fs::exists(out + "/plots/force.png.partial") &&
+         std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   EXPECT_TRUE(fs::exists(out + "/plots/force.png.partial"));

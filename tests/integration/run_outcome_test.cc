@@ -46,8 +46,8 @@ std::string Slurp(const std::string& path) {
 }
 
 TEST(RunOutcomeTest, LatencyAboveTheStalenessLimitIsWarnedAboutAndFailsAnExpectation) {
-  const RunResult r = FiguresOnly("box_press", {"faults.latency_s=0.1"},
-                                  {{"input.stale_fraction", -1e300, 0.05}});
+  const RunResult r =
+      FiguresOnly("box_press", {"faults.latency_s=0.1"}, {{"input.stale_fraction", -1e300, 0.05}});
   EXPECT_EQ(FigureValue(r.figures, "input.stale_fraction"), 1.0);
   EXPECT_EQ(FigureValue(r.figures, "contact.ticks"), 0.0);
   EXPECT_TRUE(Mentions(r.warnings, "master.stale_after_s = 0.05 s")) << r.warnings.size();
@@ -58,7 +58,8 @@ TEST(RunOutcomeTest, LatencyAboveTheStalenessLimitIsWarnedAboutAndFailsAnExpecta
 }
 
 TEST(RunOutcomeTest, ARaisedStalenessLimitLetsALateStylusPressTheBox) {
-  const RunResult r = FiguresOnly("box_press", {"faults.latency_s=0.1", "master.stale_after_s=0.2"});
+  const RunResult r =
+      FiguresOnly("box_press", {"faults.latency_s=0.1", "master.stale_after_s=0.2"});
   EXPECT_GT(FigureValue(r.figures, "contact.ticks"), 100.0);
   EXPECT_GT(FigureValue(r.figures, "feedback.max_force_n"), 0.5);
   // only the first 0.1 s, before the first sample arrives, are stale
@@ -67,8 +68,8 @@ TEST(RunOutcomeTest, ARaisedStalenessLimitLetsALateStylusPressTheBox) {
 }
 
 TEST(RunOutcomeTest, AUdpStylusWithNoSenderIsWarnedAbout) {
-  const RunResult r = FiguresOnly("free_motion", {"duration_s=0.1", "master.source=udp",
-                                                  "master.udp.port=39871"});
+  const RunResult r =
+      FiguresOnly("free_motion", {"duration_s=0.1", "master.source=udp", "master.udp.port=39871"});
   EXPECT_EQ(FigureValue(r.figures, "udp.received"), 0.0);
   EXPECT_EQ(FigureValue(r.figures, "input.stale_fraction"), 1.0);
   EXPECT_TRUE(Mentions(r.warnings, "master.udp: no datagram arrived on 127.0.0.1:39871"));
@@ -127,8 +128,8 @@ TEST(RunOutcomeTest, ExpectAcceptsExactlyTheFiguresARunCanWrite) {
   };
   add(FiguresOnly("free_motion", {"duration_s=0.05"}));
   add(FiguresOnly("free_motion", {"duration_s=0.05", "ik.solver=seiko"}));
-  add(FiguresOnly("free_motion", {"duration_s=0.05", "master.source=udp",
-                                  "master.udp.port=39872"}));
+  add(FiguresOnly("free_motion",
+                  {"duration_s=0.05", "master.source=udp", "master.udp.port=39872"}));
   {
     testing::Receiver receiver;
     Scenario scenario = LoadScenario(ScenarioPath("free_motion"), {"duration_s=0.05"});
