@@ -5,6 +5,7 @@
 
 #include "app/cli/cli.h"
 #include "app/cli/report_exception.h"
+#include "app/run/interrupt.h"
 #include "app/run/scenario_inputs_check.h"
 #include "app/run/scenario_runner.h"
 #include "app/scenario/scenario_loader.h"
@@ -108,14 +109,10 @@ int RunOne(const Scenario& scenario, const std::string& out_dir, const RunComman
   if (options.telemetry_given && run.telemetry_url.empty())
     run.telemetry_url = kDefaultTelemetryUrl;
   run.telemetry_every = options.telemetry_every;
+  run.interrupts = InterruptCount();
   const RunResult result = RunScenario(scenario, run);
-  out << scenario.name << ": " << Format(scenario.duration_s) << " s simulated at "
-      << Format(FigureValue(result.figures, "real_time_factor")) << "x real time -> "
-      << result.out_dir << "\n";
-  for (const ExpectationResult& e : result.expectations) {
-    out << (e.ok ? "  ok    " : "  FAIL  ") << e.expectation.metric << " = " << Format(e.value)
-        << "  (min " << Format(e.expectation.min) << ", max " << Format(e.expectation.max) << ")\n";
-  }
+  PrintRunResult(scenario, result, out);
+  if (result.interrupted) return kExitInterrupted;
   return result.all_expectations_met ? kExitOk : kExitExpectationFailed;
 }
 

@@ -1,0 +1,18 @@
+#pragma once
+/// Ctrl-C for a run: SIGINT and SIGTERM only count, in one async-signal-safe flag; the tick loop
+/// reads it once per tick (RunOptions::interrupts) and ends the run the orderly way (the arm
+/// holds, the stylus force goes to zero, what ran is written and marked interrupted). A second
+/// signal abandons the plots and the video still to be finished.
+
+#include <csignal>
+
+#include "app/teleop_error.h"  // kExitInterrupted, the exit code of a run ended by a signal
+
+namespace teleop::app {
+
+/// Installs the handler for SIGINT and SIGTERM (system calls restart after it).
+void InstallInterruptHandler();
+/// The count the handler increments (0 until a signal arrives).
+const volatile std::sig_atomic_t* InterruptCount();
+
+}  // namespace teleop::app
