@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -174,10 +175,23 @@ TEST_F(TeleopErrorRunTest, AnOutThatIsAFileIsAnOutputErrorExitThree) {
   ExpectFailed(r, kExitDeviceError, file + ": cannot create directory");
 }
 
-TEST_F(TeleopErrorRunTest, AnUnknownCameraIsARenderErrorExitThree) {
-  ExpectFailed(Run({"--render", "--set", "render.camera=nosuch"}), kExitDeviceError,
-               RenderingAvailable() ? "the model has no camera named 'nosuch'"
-                                    : "this build has no renderer");
+TEST_F(TeleopErrorRunTest, AnUnknownCameraIsAScenarioErrorExitTwo) {
+  // checked against the scene before anything runs (CheckScenarioInputs), so it is bad input
+  ExpectFailed(Run({"--render", "--set", "render.camera=nosuch"}), kExitBadInput,
+               "render.camera: expected a camera of robot.model");
+}
+
+TEST_F(TeleopErrorRunTest, AnEncoderThatCannotStartIsARenderErrorExitThree) {
+  // a PATH without ffmpeg: the video encoder cannot be started, a fault of this machine
+  const char* path = std::getenv("PATH");
+  const std::string saved = path != nullptr ? path : "";
+  const std::string empty_bin = dir_ + "/bin";
+  std::filesystem::create_directories(empty_bin);
+  setenv("PATH", empty_bin.c_str(), 1);
+  const testing::CliResult r = Run({"--render"});
+  setenv("PATH", saved.c_str(), 1);
+  ExpectFailed(r, kExitDeviceError,
+               RenderingAvailable() ? "cannot start ffmpeg" : "this build has no renderer");
 }
 
 }  // namespace
