@@ -386,7 +386,9 @@ void CheckScenario(Scenario* s) {
     Fail(*s, "master.recorded.file", "expected the trace file for source: recorded");
   }
   if (s->mapping.rotation != MappingRotation::kMatrix) {
-    s->mapping.params.R_BD = *RotationPreset(EnumName(s->mapping.rotation, kRotationNames));
+    s->mapping.params.R_BD = RotationPreset(s->mapping.rotation == MappingRotation::kIdentity
+                                                ? RotationPresetKind::kIdentity
+                                                : RotationPresetKind::kTouchToRobot);
   }
   Check(*s, "mapping", s->mapping.params.Validate());
   Check(*s, "filter", s->filter.params.Validate());

@@ -17,16 +17,19 @@ bool IsRotation(const Eigen::Matrix3d& R) {
 
 }  // namespace
 
-std::optional<Eigen::Matrix3d> RotationPreset(std::string_view name) {
-  if (name == "touch_to_robot") {
-    Eigen::Matrix3d R;
-    R << 0, 0, -1,  //
-        -1, 0, 0,   //
-        0, 1, 0;
-    return R;
+Eigen::Matrix3d RotationPreset(RotationPresetKind kind) {
+  switch (kind) {
+    case RotationPresetKind::kTouchToRobot: {
+      Eigen::Matrix3d R;
+      R << 0, 0, -1,  //
+          -1, 0, 0,   //
+          0, 1, 0;
+      return R;
+    }
+    case RotationPresetKind::kIdentity:
+      break;
   }
-  if (name == "identity") return Eigen::Matrix3d::Identity();
-  return std::nullopt;
+  return Eigen::Matrix3d::Identity();
 }
 
 std::string FrameMappingParams::Validate() const {

@@ -14,24 +14,24 @@
 ///
 /// Map() is noexcept, allocation-free and RT-safe; non-finite input holds the last target.
 
-#include <optional>
 #include <string>
-#include <string_view>
 
 #include "core/status.h"
 #include "core/types.h"
 
 namespace teleop {
 
-/// Named device-to-robot rotations. "touch_to_robot": OpenHaptics device axes (+X right, +Y up,
-/// +Z toward the user) into the robot's (+X forward, +Y left, +Z up) for an operator standing
-/// behind the arm and looking the same way: robot X = −Z_D, Y = −X_D, Z = +Y_D. "identity" maps
-/// axes 1:1.
-std::optional<Eigen::Matrix3d> RotationPreset(std::string_view name);
+/// Named device-to-robot rotations (mapping.rotation in a scenario). kTouchToRobot: OpenHaptics
+/// device axes (+X right, +Y up, +Z toward the user) into the robot's (+X forward, +Y left, +Z up)
+/// for an operator standing behind the arm and looking the same way: robot X = −Z_D, Y = −X_D,
+/// Z = +Y_D. kIdentity maps axes 1:1.
+enum class RotationPresetKind { kTouchToRobot, kIdentity };
+/// R_BD of a preset.
+Eigen::Matrix3d RotationPreset(RotationPresetKind kind);
 
 struct FrameMappingParams {
   double scale{2.0};  ///< S, robot m per stylus m
-  Eigen::Matrix3d R_BD{*RotationPreset("touch_to_robot")};
+  Eigen::Matrix3d R_BD{RotationPreset(RotationPresetKind::kTouchToRobot)};
   Eigen::Vector3d p_BD_m{0.30, 0.0, 0.20};  ///< T: where the device origin maps to [m]
   double force_scale{1.0};                  ///< S_F, robot N per device N
   bool map_orientation{false};              ///< relative orientation mapping

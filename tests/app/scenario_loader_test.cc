@@ -79,7 +79,7 @@ TEST(ScenarioLoaderTest, AnEmptyMapGivesTheDefaults) {
   EXPECT_EQ(s.rates.command_hz, 40.0);
   EXPECT_EQ(s.command.profile.moving_time_s, 0.15);
   EXPECT_EQ(s.haptics.coupling.max_force_n, 3.3);
-  EXPECT_TRUE(s.mapping.params.R_BD.isApprox(*RotationPreset("touch_to_robot")));
+  EXPECT_TRUE(s.mapping.params.R_BD.isApprox(RotationPreset(RotationPresetKind::kTouchToRobot)));
   EXPECT_NE(s.robot.model.find("models/scene_box.xml"), std::string::npos);
 }
 

@@ -14,12 +14,12 @@ const Eigen::Matrix3d kI = Eigen::Matrix3d::Identity();
 TEST(FrameMappingTest, TouchPresetMapsDeviceAxesToRobotAxes) {
   // device +X right -> robot -Y; +Y up -> +Z; +Z toward the user -> -X (operator behind the robot,
   // facing its way)
-  const Eigen::Matrix3d R = *RotationPreset("touch_to_robot");
+  const Eigen::Matrix3d R = RotationPreset(RotationPresetKind::kTouchToRobot);
   EXPECT_EQ(R * Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY());
   EXPECT_EQ(R * Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ());
   EXPECT_EQ(R * Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitX());
   EXPECT_DOUBLE_EQ(R.determinant(), 1.0);
-  EXPECT_FALSE(RotationPreset("sideways").has_value());
+  EXPECT_EQ(RotationPreset(RotationPresetKind::kIdentity), kI);
 }
 
 TEST(FrameMappingTest, MapsScaledRotatedAndOffset) {
