@@ -37,7 +37,8 @@ TEST(CliTest, FkPrintsHomePose) {
 }
 
 TEST(CliTest, FkPrintsSleepPoseWithNegativeAngles) {
-  // fact sheet §2 case 1: (0.137089955, 0, 0.105441454), quat (0.968912, 0, 0.247404, 0)
+  // the "sleep" case of tests/support/vx300s_reference.h: (0.137089955, 0, 0.105441454), quat
+  // (0.968912, 0, 0.247404, 0)
   const CliResult r = RunTeleop({"fk", "0", "-1.85", "1.55", "0", "0.8", "0"});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   std::istringstream line(r.out);
