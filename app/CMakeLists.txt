@@ -12,7 +12,7 @@ add_custom_target(teleop_build_info_source
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DTEMPLATE=${CMAKE_CURRENT_SOURCE_DIR}/build_info.cc.in -DOUTPUT=${TELEOP_BUILD_INFO_CC}
     -DVERSION=${PROJECT_VERSION} -DGIT_EXECUTABLE=${GIT_EXECUTABLE}
-    -P ${PROJECT_SOURCE_DIR}/cmake/write_build_info.cmake
+    -P ${PROJECT_SOURCE_DIR}/app/write_build_info.cmake
   BYPRODUCTS ${TELEOP_BUILD_INFO_CC}
   COMMENT "Reading the git commit for app/build_info.h"
   VERBATIM)
