@@ -46,6 +46,7 @@ add_library(teleop_app STATIC
   report/json_writer.cc
   report/plots.cc
   report/udp_telemetry.cc
+  run/interaction_metrics.cc
   run/run_metrics.cc
   run/scenario_inputs_check.cc
   run/figure_catalog.cc

@@ -77,6 +77,7 @@ add_executable(app_tests
   app/scene_test.cc
   app/world_config_test.cc
   app/session_test.cc
+  app/interaction_metrics_test.cc
   app/run_metrics_test.cc
   app/seiko_ik_test.cc
   app/stylus_sources_test.cc

@@ -145,9 +145,10 @@ RunReport RunFiguresOnly(const std::shared_ptr<const RigModel>& model) {
   const Scenario& s = model->scenario();
   ClockSink clock;
   MetricsSink metrics(s.rates.haptic_hz, session.intention(), s.master.stale_after_s);
+  InteractionSink interaction(model->pipeline_config(), s.rates.haptic_hz);
   std::unique_ptr<SeikoSink> seiko;
   DeviceSink device(&session);
-  std::vector<TickSink*> sinks = {&clock, &metrics};
+  std::vector<TickSink*> sinks = {&clock, &metrics, &interaction};
   if (s.ik.solver == IkSolverKind::kSeiko) {
     seiko = std::make_unique<SeikoSink>(model->robot_table().effort_n_m,
                                         s.ik.seiko.torque_limit_fraction, s.rates.haptic_hz);
@@ -256,6 +257,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   const double hz = scenario.rates.haptic_hz;
   ClockSink clock;
   MetricsSink metrics(hz, session.intention(), scenario.master.stale_after_s);
+  InteractionSink interaction(model->pipeline_config(), hz);
   std::unique_ptr<SeikoSink> seiko;
   std::unique_ptr<VideoSink> video;
   DeviceSink device(&session);
@@ -263,7 +265,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   std::unique_ptr<LogSink> log_sink;
   std::unique_ptr<TraceSink> trace_sink;
   std::unique_ptr<ProgressSink> progress;
-  std::vector<TickSink*> sinks = {&clock, &metrics};
+  std::vector<TickSink*> sinks = {&clock, &metrics, &interaction};
   if (scenario.ik.solver == IkSolverKind::kSeiko) {
     seiko = std::make_unique<SeikoSink>(model->robot_table().effort_n_m,
                                         scenario.ik.seiko.torque_limit_fraction, hz);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/run/figure_catalog.h"
+
 namespace teleop::app {
 namespace {
 
@@ -15,8 +17,14 @@ Figures Named(const std::vector<std::string>& names, std::initializer_list<doubl
   return figures;
 }
 
-void Append(const Figures& figures, RunReport* report) {
-  report->figures.insert(report->figures.end(), figures.begin(), figures.end());
+void Append(const Figures& figures, RunReport* report) { AddFigures(figures, &report->figures); }
+
+InteractionMetricsConfig InteractionConfig(const PipelineConfig& config, double haptic_hz) {
+  InteractionMetricsConfig c;
+  c.haptic_hz = haptic_hz;
+  c.force_scale = config.mapping.force_scale;
+  c.deadband_m = config.coupling.deadband_m;
+  return c;
 }
 
 std::string Format(const char* format, double a, double b = 0.0) {
@@ -86,6 +94,31 @@ void MetricsSink::Finish(RunReport* report) {
                100.0 * metrics_.stale_ticks() / ticks, stale_after_s_));
   }
 }
+
+// ---- interaction ---------------------------------------------------------------------------
+
+InteractionSink::InteractionSink(const PipelineConfig& config, double haptic_hz)
+    : metrics_(InteractionConfig(config, haptic_hz)), reference_(config.reference) {}
+
+void InteractionSink::OnTick(const TickView& tick) {
+  const PipelineOutput& out = *tick.out;
+  const RobotState& robot = *tick.robot;
+  InteractionTick k;
+  k.dt_s = tick.dt_s;
+  k.in_contact = robot.in_contact;
+  k.rendering = out.fresh && !tick.sample->clutch;
+  k.saturated = out.saturated;
+  k.f_contact_B = robot.f_contact_B;
+  k.f_D = out.f_D;
+  k.v_D = out.v_DS_filtered;
+  k.p_actual_B = robot.X_BE.translation();
+  // what the coupling's spring acts on (core/pipeline.cc, step 7)
+  k.p_ref_B = reference_ == CouplingReference::kRaw ? Eigen::Vector3d(out.X_BE_target.translation())
+                                                    : out.p_BE_expected;
+  metrics_.Add(k);
+}
+
+void InteractionSink::Finish(RunReport* report) { Append(metrics_.Finish(), report); }
 
 // ---- SEIKO ---------------------------------------------------------------------------------
 

@@ -4,6 +4,8 @@
 ///   ClockSink        ticks, wall_s, real_time_factor
 ///   MetricsSink      RunMetrics (tracking, contact, feedback, filter, timing, input); warns when
 ///                    more than 5 % of the ticks were stale
+///   InteractionSink  InteractionMetrics (haptics.*, contact.force_oscillation_n and feedback's
+///                    stiffness, transparency, saturation and lag): in every run
 ///   SeikoSink        SeikoMetrics (seiko.*)
 ///   LogSink          log.csv, one row every log_every ticks (TickLog's columns); no figures
 ///   TelemetrySink    the log row as a UDP datagram (telemetry.sent, telemetry.dropped)
@@ -12,6 +14,9 @@
 ///   ProgressSink     a progress line on a terminal; no figures
 ///   DeviceSink       the live devices' figures (Session::DeviceFigureNames) and the input that
 ///                    never arrived (a UDP stylus with no sender)
+///
+/// Every sink's figures join their group (AddFigures, app/run/figure_catalog.h): a figure of a
+/// group an earlier sink began goes after that group's last figure, so each group is written once.
 
 #include <chrono>
 #include <csignal>
@@ -22,6 +27,7 @@
 
 #include "app/report/csv_log_writer.h"
 #include "app/report/udp_telemetry.h"
+#include "app/run/interaction_metrics.h"
 #include "app/run/seiko_metrics.h"
 #include "app/run/session.h"
 #include "app/run/tick_log.h"
@@ -59,6 +65,19 @@ class MetricsSink final : public TickSink {
   RunMetrics metrics_;
   const SyntheticTrace* intention_;
   double stale_after_s_;
+};
+
+class InteractionSink final : public TickSink {
+ public:
+  /// The coupling's reference, deadband and force scale from `config`; rings sized for haptic_hz.
+  InteractionSink(const PipelineConfig& config, double haptic_hz);
+  void OnTick(const TickView& tick) override;
+  void Finish(RunReport* report) override;
+  static const std::vector<std::string>& FigureNames() { return InteractionMetrics::FigureNames(); }
+
+ private:
+  InteractionMetrics metrics_;
+  CouplingReference reference_;
 };
 
 class SeikoSink final : public TickSink {

@@ -2,12 +2,14 @@
 // simulation, judged on their summaries and logs. Any MuJoCo warning fails.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "app/io/time_series_csv.h"
 #include "app/model/source_tree.h"
+#include "app/run/figure_catalog.h"
 #include "app/run/scenario_runner.h"
 #include "app/scenario/scenario_loader.h"
 #include "tests/support/mujoco_warning_guard.h"
@@ -128,6 +130,70 @@ TEST(ScenarioRegressionTest, SeikoPressRealisesTheTargetForceWithinLimitsAndInEq
   EXPECT_NEAR(log.at(k_hold, measured), 5.0, 0.3);
 }
 
+// the energy into the device from the log: Σ −f_D·v·dt with v the filtered stylus's difference
+// quotient, the velocity the pipeline uses (core/pipeline.cc, step 2); one row per tick
+double LogEnergy(const TimeSeriesCsv& log) {
+  const int p[] = {log.Column("stylus_filtered/x"), log.Column("stylus_filtered/y"),
+                   log.Column("stylus_filtered/z")};
+  const int f[] = {log.Column("feedback/x"), log.Column("feedback/y"), log.Column("feedback/z")};
+  double energy = 0.0;
+  for (std::size_t k = 1; k < log.rows(); ++k) {
+    const double dt = log.at(k, log.t_column) - log.at(k - 1, log.t_column);
+    for (int i = 0; i < 3; ++i) energy -= log.at(k, f[i]) * (log.at(k, p[i]) - log.at(k - 1, p[i]));
+    EXPECT_NEAR(dt, 1e-3, 1e-12);
+  }
+  return energy;
+}
+
+TEST(ScenarioRegressionTest, PressesRenderTheCouplingsStiffnessLateAndNotPassively) {
+  for (const std::string name : {"box_press", "seiko_press"}) {
+    SCOPED_TRACE(name);
+    const RunResult r = RunShipped(name, name + "_interaction");
+    // the unsaturated contact ticks (the onset and the release) render the coupling's spring,
+    // haptics.stiffness_n_per_m = 400 N/m, within 10 %; the cap holds most of the contact
+    EXPECT_NEAR(Figure(r, "feedback.rendered_stiffness_n_per_m"), 400.0, 40.0);
+    EXPECT_GT(Figure(r, "feedback.saturated_fraction"), 0.7);
+    EXPECT_LT(Figure(r, "feedback.saturated_fraction"), 0.95);
+    // the box pushes harder than the hand feels (the deadband and the 3.3 N cap)
+    EXPECT_GT(Figure(r, "feedback.transparency"), 0.2);
+    EXPECT_LT(Figure(r, "feedback.transparency"), 0.6);
+    // the rendered force follows the contact force by tens of milliseconds
+    EXPECT_GE(Figure(r, "feedback.force_lag_s"), 0.04);
+    EXPECT_LE(Figure(r, "feedback.force_lag_s"), 0.1);
+    // a lagging spring gives back more on the release than it took on the press
+    const double energy = Figure(r, "haptics.energy_j");
+    EXPECT_LT(Figure(r, "haptics.min_energy_j"), -0.01);
+    EXPECT_GT(Figure(r, "haptics.min_energy_j"), -0.1);
+    EXPECT_LE(Figure(r, "haptics.min_energy_j"), energy);
+    EXPECT_NEAR(energy, LogEnergy(ReadLog(r.out_dir)), 1e-9);
+    // the touch's step dominates the oscillation; the held press itself is steady
+    EXPECT_GT(Figure(r, "contact.force_oscillation_n"), 0.0);
+    EXPECT_LT(Figure(r, "contact.force_oscillation_n"), 0.5);
+    // summary.json nests every group once, the new figures inside their groups
+    const std::string summary = Slurp(r.out_dir + "/summary.json");
+    for (const char* group : {"\"contact\": {", "\"feedback\": {", "\"haptics\": {"}) {
+      const std::size_t at = summary.find(group);
+      EXPECT_NE(at, std::string::npos) << group;
+      EXPECT_EQ(summary.find(group, at + 1), std::string::npos) << group;
+    }
+    // in the catalog's order
+    const std::vector<std::string>& catalog = FigureCatalog();
+    auto next = catalog.begin();
+    for (const auto& [figure, value] : r.figures) {
+      next = std::find(next, catalog.end(), figure);
+      ASSERT_NE(next, catalog.end()) << figure << " out of the catalog's order";
+    }
+  }
+  // without contact only the energy is measured
+  const RunResult free = RunShipped("free_motion", "free_motion_interaction");
+  EXPECT_EQ(Figure(free, "haptics.energy_j"), 0.0);  // no force in free space
+  for (const char* name :
+       {"contact.force_oscillation_n", "feedback.rendered_stiffness_n_per_m",
+        "feedback.transparency", "feedback.saturated_fraction", "feedback.force_lag_s"}) {
+    EXPECT_TRUE(std::isnan(Figure(free, name))) << name;
+  }
+}
+
 TEST(ScenarioRegressionTest, SeikoInFreeSpaceTracksLikeTheResolvedRateIk) {
   const RunResult rrmc = RunShipped("free_motion", "free_motion_rrmc");
   const RunResult seiko = RunShipped("free_motion", "free_motion_seiko", {"ik.solver=seiko"});
@@ -156,6 +222,8 @@ TEST(ScenarioRegressionTest, RrmcCircleTracksWithinAMillimetre) {
   const double original = FigureValue(r.variants[0].second, "tracking.rmse_after_1s_m");
   EXPECT_GT(original, Figure(r, "tracking.rmse_after_1s_m"));
   EXPECT_LT(original, 0.005);
+  // a variant has the interaction figures too
+  EXPECT_TRUE(std::isfinite(FigureValue(r.variants[0].second, "haptics.min_energy_j")));
 }
 
 TEST(ScenarioRegressionTest, TremorIsFilteredWithLittleLag) {
