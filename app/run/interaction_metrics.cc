@@ -88,8 +88,13 @@ void InteractionMetrics::Add(const InteractionTick& k) {
   if (n_ + 1 < size) first_b2_[n_ + 1] = first_b2_[n_] + f * f;
   // every product is 0 when b is, or when a was 0 over the whole ring
   if (f > 0.0 && touched_ && n_ - last_a_ < size) {
+    // lag L reads the ring at i − L, wrapping once: two straight runs, no division per lag
     const long lags = std::min(n_, size - 1);
-    for (long lag = 0; lag <= lags; ++lag) cross_[lag] += recent_a_[(n_ - lag) % size] * f;
+    const long i = n_ % size;
+    const double* a = recent_a_.data();
+    double* cross = cross_.data();
+    for (long lag = 0; lag <= std::min(i, lags); ++lag) cross[lag] += a[i - lag] * f;
+    for (long lag = i + 1; lag <= lags; ++lag) cross[lag] += a[i - lag + size] * f;
   }
   ++n_;
 }

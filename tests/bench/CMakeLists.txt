@@ -52,3 +52,8 @@ target_link_libraries(qp_bench PRIVATE teleop_core teleop_ipopt_support benchmar
 #   build/tests/bench/session_bench
 add_executable(session_bench session_bench.cc)
 target_link_libraries(session_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+
+# one tick of the interaction figures (haptics, oscillation, stiffness, lag):
+#   build/tests/bench/interaction_bench
+add_executable(interaction_bench interaction_bench.cc)
+target_link_libraries(interaction_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
