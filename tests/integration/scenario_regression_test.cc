@@ -194,6 +194,17 @@ TEST(ScenarioRegressionTest, PressesRenderTheCouplingsStiffnessLateAndNotPassive
   }
 }
 
+TEST(ScenarioRegressionTest, WithoutDampingTheSpringIsRenderedExactlyAndTheRawLawIsPassive) {
+  // what departs from K on the presses is the coupling's damping
+  const RunResult undamped =
+      RunShipped("box_press", "box_press_undamped", {"haptics.damping_ns_per_m=0"});
+  EXPECT_NEAR(Figure(undamped, "feedback.rendered_stiffness_n_per_m"), 400.0, 1e-6);
+  // a spring to the target itself (no reference moving on its own) never gives energy back net
+  const RunResult raw = RunShipped("box_press", "box_press_raw", {"haptics.reference=raw"});
+  EXPECT_GE(Figure(raw, "haptics.min_energy_j"), -1e-12);
+  EXPECT_GT(Figure(raw, "haptics.energy_j"), 0.1);
+}
+
 TEST(ScenarioRegressionTest, SeikoInFreeSpaceTracksLikeTheResolvedRateIk) {
   const RunResult rrmc = RunShipped("free_motion", "free_motion_rrmc");
   const RunResult seiko = RunShipped("free_motion", "free_motion_seiko", {"ik.solver=seiko"});
