@@ -29,6 +29,7 @@ add_library(teleop_app STATIC
   cli/seiko_command.cc
   cli/report_exception.cc
   cli/suggest.cc
+  cli/sweep_command.cc
   io/time_series_csv.cc
   sources/faulty_link.cc
   sources/recorded_trace.cc
@@ -64,6 +65,8 @@ add_library(teleop_app STATIC
   sim/mujoco_robot.cc
   sim/mujoco_world.cc
   sim/scene_model.cc
+  study/study_expansion.cc
+  study/study_loader.cc
 )
 target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

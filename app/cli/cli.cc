@@ -12,6 +12,7 @@
 #include "app/cli/run_command.h"
 #include "app/cli/seiko_command.h"
 #include "app/cli/suggest.h"
+#include "app/cli/sweep_command.h"
 
 namespace teleop::app {
 namespace {
@@ -120,6 +121,8 @@ int Dispatch(int argc, const char* const* argv, std::ostream& out, std::ostream&
   CLI::App* seiko = AddSeikoCommand(&app, &seiko_options);
   RunCommandOptions validate_options;
   CLI::App* validate = AddValidateCommand(&app, &validate_options);
+  SweepOptions sweep_options;
+  CLI::App* sweep = AddSweepCommand(&app, &sweep_options);
 
   try {
     app.parse(argc, argv);
@@ -149,6 +152,7 @@ int Dispatch(int argc, const char* const* argv, std::ostream& out, std::ostream&
     if (*run) return RunRun(run_options, out_is_terminal, out, err);
     if (*validate) return RunValidate(validate_options, out, err);
     if (*seiko) return RunSeiko(seiko_options, out, err);
+    if (*sweep) return RunSweep(sweep_options, out, err);
   } catch (...) {
     return ReportException(command, err);
   }

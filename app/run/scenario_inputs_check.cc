@@ -146,8 +146,18 @@ class InputsChecker {
 
 }  // namespace
 
+class ScenarioInputsChecker::Files : public InputsChecker {};
+
+ScenarioInputsChecker::ScenarioInputsChecker() : files_(std::make_unique<Files>()) {}
+ScenarioInputsChecker::~ScenarioInputsChecker() = default;
+
 void CheckScenarioInputs(const Scenario& scenario, bool render) {
-  InputsChecker checker;
+  ScenarioInputsChecker checker;
+  checker.Check(scenario, render);
+}
+
+void ScenarioInputsChecker::Check(const Scenario& scenario, bool render) {
+  InputsChecker& checker = *files_;
   checker.Check(scenario, render);
   for (const Variant& v : scenario.variants) {
     if (!v.scenario) continue;

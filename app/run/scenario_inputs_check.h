@@ -16,6 +16,8 @@
 ///                         line (RecordedTrace)
 /// Each file is read once per call, however many variants name it.
 
+#include <memory>
+
 #include "app/scenario/scenario.h"
 
 namespace teleop::app {
@@ -25,5 +27,21 @@ namespace teleop::app {
 /// only a variant has names the variant. `render` also checks the camera and frame size when
 /// render.enabled is off (the command line's --render).
 void CheckScenarioInputs(const Scenario& scenario, bool render = false);
+
+/// CheckScenarioInputs over many scenarios (a study's runs): each file is read once over all
+/// calls of one checker, not once per call. The files must not change while it lives.
+class ScenarioInputsChecker {
+ public:
+  ScenarioInputsChecker();
+  ~ScenarioInputsChecker();
+  ScenarioInputsChecker(const ScenarioInputsChecker&) = delete;
+  ScenarioInputsChecker& operator=(const ScenarioInputsChecker&) = delete;
+  /// As CheckScenarioInputs(scenario, render).
+  void Check(const Scenario& scenario, bool render = false);
+
+ private:
+  class Files;
+  std::unique_ptr<Files> files_;
+};
 
 }  // namespace teleop::app

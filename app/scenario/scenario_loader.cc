@@ -592,16 +592,30 @@ ScenarioError KeyError(const Scenario& scenario, const std::string& key,
   return ScenarioError(PrefixOf(scenario, key) + key + ": " + message);
 }
 
-Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+std::string ReadScenarioFile(const std::string& path) {
   std::ifstream in(path);
   if (!in || std::filesystem::is_directory(path)) {
     throw ScenarioError(path + ": cannot open the scenario file");
   }
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  return buffer.str();
+}
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::vector<SourcedOverride> command_line;
+  for (const std::string& o : overrides) command_line.push_back({o, "--set "});
+  return LoadScenarioText(path, ReadScenarioFile(path), command_line);
+}
+
+Scenario LoadScenarioText(const std::string& path, const std::string& text,
+                          const std::vector<SourcedOverride>& sourced) {
   std::vector<std::pair<std::string, std::string>> command_line;
-  for (const std::string& o : overrides) command_line.emplace_back(o, "--set ");
+  std::vector<std::string> overrides;
+  for (const SourcedOverride& o : sourced) {
+    command_line.emplace_back(o.assignment, o.prefix);
+    overrides.push_back(o.assignment);
+  }
 
   YAML::Node root;
   Scenario scenario = ReadScenario(path, text, command_line, &root);

@@ -23,6 +23,23 @@ namespace teleop::app {
 /// URDF, trace) is checked by CheckScenarioInputs (app/run/scenario_inputs_check.h).
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
+/// The text of the scenario file `path`. Throws ScenarioError if it cannot be read.
+std::string ReadScenarioFile(const std::string& path);
+
+/// An override with its source: what messages about the key it sets start with ("--set ",
+/// "study.yaml:4:9: ").
+struct SourcedOverride {
+  std::string assignment;  ///< "dotted.key=value"
+  std::string prefix;
+};
+
+/// LoadScenario of `text`, already read from `path` (a study loads each file once for many runs),
+/// each override's errors naming its own source. LoadScenario(path, overrides) is exactly
+/// LoadScenarioText(path, ReadScenarioFile(path), {{o, "--set "}...}); Scenario::overrides holds
+/// the assignments either way.
+Scenario LoadScenarioText(const std::string& path, const std::string& text,
+                          const std::vector<SourcedOverride>& overrides);
+
 /// The error for `key` of a loaded scenario: "<where it was set>: <key>: <message>", where is
 /// the key's line and column in the file, "--set" or a variant's entry (or, for a key left at its
 /// default, the position of its section or the file).
