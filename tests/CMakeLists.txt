@@ -80,6 +80,9 @@ add_executable(app_tests
   app/run_metrics_test.cc
   app/seiko_ik_test.cc
   app/stylus_sources_test.cc
+  app/study_expansion_test.cc
+  app/study_loader_test.cc
+  app/study_sweep_test.cc
   app/teleop_error_test.cc
   app/udp_stylus_test.cc
   app/udp_telemetry_test.cc

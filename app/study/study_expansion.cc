@@ -83,6 +83,9 @@ void CheckKeysOnce(const Study& study) {
   const auto claim = [&owner](const std::string& key, const std::string& source,
                               const std::string& prefix) {
     const auto [it, fresh] = owner.emplace(key, source);
+    if (!fresh && it->second == source) {
+      throw StudyError(prefix + key + ": set twice by " + source + "; expected each key once");
+    }
     if (!fresh) {
       throw StudyError(prefix + key + ": set by " + it->second + " and by " + source +
                        "; expected one source for each key");

@@ -401,11 +401,18 @@ YAML::Node ReadRoot(const std::string& path) {
 }  // namespace
 
 std::string ShortestDouble(double x) {
+  int precision = 1;
   char text[40];
-  for (int precision = 1; precision <= 17; ++precision) {
+  for (; precision < 17; ++precision) {
     std::snprintf(text, sizeof(text), "%.*g", precision, x);
     if (std::strtod(text, nullptr) == x) break;
   }
+  // every integer digit, so 100 prints as 100 (not 1e+02) up to 17 digits
+  if (std::isfinite(x) && std::fabs(x) >= 1) {
+    const int digits = static_cast<int>(std::floor(std::log10(std::fabs(x)))) + 1;
+    if (digits <= 17) precision = std::max(precision, digits);
+  }
+  std::snprintf(text, sizeof(text), "%.*g", precision, x);
   return text;
 }
 
