@@ -52,3 +52,7 @@ target_link_libraries(qp_bench PRIVATE teleop_core teleop_ipopt_support benchmar
 #   build/tests/bench/session_bench
 add_executable(session_bench session_bench.cc)
 target_link_libraries(session_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+
+# a 10,000-run study expanded and checked (issue bar: in seconds):  build/tests/bench/study_bench
+add_executable(study_bench study_bench.cc)
+target_link_libraries(study_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
