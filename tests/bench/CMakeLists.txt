@@ -57,3 +57,7 @@ target_link_libraries(session_bench PRIVATE teleop_app benchmark::benchmark tele
 #   build/tests/bench/interaction_bench
 add_executable(interaction_bench interaction_bench.cc)
 target_link_libraries(interaction_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+
+# a 10,000-run study expanded and checked (issue bar: in seconds):  build/tests/bench/study_bench
+add_executable(study_bench study_bench.cc)
+target_link_libraries(study_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
