@@ -12,8 +12,9 @@ CLI::App* AddSweepCommand(CLI::App* root, SweepOptions* options) {
       "Expand a study (or a suite of scenarios) into runs, check every run's scenario in full and "
       "print the run table (id, scenario, seed, overrides). Only --dry-run is built yet: running "
       "the runs (local or Slurm) is not");
-  sweep->add_option("files", options->files,
-                    "a study file (YAML with scenarios:), or scenario files (a suite)")
+  sweep
+      ->add_option("files", options->files,
+                   "a study file (YAML with scenarios:), or scenario files (a suite)")
       ->required();
   sweep
       ->add_option("--grid", options->grid,

@@ -20,9 +20,9 @@ struct SweepOptions {
 
 CLI::App* AddSweepCommand(CLI::App* root, SweepOptions* options);
 
-/// Loads the study (or the suite) with the options on top, expands it (app/study/study_expansion.h),
-/// checks every run's scenario in full and prints the run table on `out`. Throws what loading and
-/// checking throw (bad input: exit 2). Returns kExitOk.
+/// Loads the study (or the suite) with the options on top, expands it
+/// (app/study/study_expansion.h), checks every run's scenario in full and prints the run table on
+/// `out`. Throws what loading and checking throw (bad input: exit 2). Returns kExitOk.
 int RunSweep(const SweepOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace teleop::app

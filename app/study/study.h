@@ -63,9 +63,9 @@ struct PlotSpec {
 /// built yet). Empty strings and zeros mean "not set: Slurm's default".
 struct SlurmSpec {
   std::string partition;
-  std::string time;   ///< sbatch --time: MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS
+  std::string time;  ///< sbatch --time: MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS
   int cpus_per_task{0};
-  std::string mem;    ///< sbatch --mem: a whole number with an optional K, M, G or T suffix
+  std::string mem;       ///< sbatch --mem: a whole number with an optional K, M, G or T suffix
   int max_parallel{0};   ///< the array's %P (0: no cap)
   int runs_per_task{1};  ///< runs per array task
   std::vector<std::string> extra_sbatch;  ///< further #SBATCH arguments, e.g. "--qos=short"
@@ -79,7 +79,7 @@ struct Study {
   std::vector<std::string> scenario_prefixes;  ///< where each was named, for messages
   /// --set: applied to every run, first; `text` is the whole assignment "key=value"
   std::vector<StudyValue> set;
-  std::vector<GridAxis> grid;   ///< in order: the last axis varies fastest
+  std::vector<GridAxis> grid;  ///< in order: the last axis varies fastest
   std::vector<ListEntry> list;
   RandomSpec random;
   std::vector<unsigned> seeds;  ///< empty: each run keeps its scenario's seed

@@ -21,12 +21,12 @@ struct Factors {
   std::vector<Element> grid, list, random, seeds;
 };
 
-std::string KeyOf(const std::string& assignment) { return assignment.substr(0, assignment.find('=')); }
+std::string KeyOf(const std::string& assignment) {
+  return assignment.substr(0, assignment.find('='));
+}
 
 // u in [0, 1) from the top 53 bits of one 64-bit word
-double Unit(std::mt19937_64& engine) {
-  return static_cast<double>(engine() >> 11) * 0x1.0p-53;
-}
+double Unit(std::mt19937_64& engine) { return static_cast<double>(engine() >> 11) * 0x1.0p-53; }
 
 std::vector<Element> RandomElements(const RandomSpec& random) {
   std::vector<Element> samples;
@@ -136,7 +136,8 @@ void AddVaried(const std::vector<Element>& elements, std::vector<std::string>* k
   for (const std::string& key : order) {
     std::size_t present = 0;
     for (const Element& e : elements) {
-      present += std::any_of(e.begin(), e.end(), [&key](const auto& kv) { return kv.first == key; });
+      present +=
+          std::any_of(e.begin(), e.end(), [&key](const auto& kv) { return kv.first == key; });
     }
     if (values[key].size() > 1 || present < elements.size()) keys->push_back(key);
   }

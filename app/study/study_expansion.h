@@ -36,8 +36,8 @@ namespace teleop::app {
 
 /// One run of a study.
 struct StudyRun {
-  std::size_t index{0};  ///< 0, 1, ... in expansion order
-  std::string id;        ///< the index zero-padded to at least 4 digits: "0000"
+  std::size_t index{0};     ///< 0, 1, ... in expansion order
+  std::string id;           ///< the index zero-padded to at least 4 digits: "0000"
   std::size_t scenario{0};  ///< index into Study::scenarios
   /// Every override, in the order `teleop run` is given them, each with its source.
   std::vector<SourcedOverride> overrides;

@@ -25,8 +25,7 @@ namespace fs = std::filesystem;
 std::string At(const std::string& file, const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
   if (mark.line < 0) return file + ": ";
-  return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) +
-         ": ";
+  return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) + ": ";
 }
 
 [[noreturn]] void Fail(const std::string& file, const YAML::Node& node, const std::string& key,
@@ -221,8 +220,9 @@ void ReadRandom(const YAML::Node& node, const std::string& file, Study* study) {
     if (!IsDottedKey(key)) Fail(file, item.first, "random", "expected a dotted scenario key");
     const YAML::Node spec = item.second;
     if (!spec.IsMap() || spec.size() != 1) {
-      Fail(file, spec, dotted, "expected one of {uniform: [a, b]}, {log_uniform: [a, b]}, "
-                               "{choice: [...]}");
+      Fail(file, spec, dotted,
+           "expected one of {uniform: [a, b]}, {log_uniform: [a, b]}, "
+           "{choice: [...]}");
     }
     RandomAxis axis;
     axis.key = key;
@@ -250,14 +250,17 @@ std::vector<unsigned> SeedsOf(const std::string& text, const std::string& prefix
   std::vector<unsigned> seeds;
   for (const std::string& p : parts) {
     if (!IsIntegerText(p) || p[0] == '-' || std::strtoull(p.c_str(), nullptr, 10) > 0xFFFFFFFFull) {
-      throw StudyError(prefix + "expected a count N or a list of seeds (integers 0 to 4294967295), "
-                                "got '" + p + "'");
+      throw StudyError(prefix +
+                       "expected a count N or a list of seeds (integers 0 to 4294967295), "
+                       "got '" +
+                       p + "'");
     }
     seeds.push_back(static_cast<unsigned>(std::strtoull(p.c_str(), nullptr, 10)));
   }
   if (allow_count && parts.size() == 1) {
     const unsigned n = seeds[0];
-    if (n < 1 || n > 1000000) throw StudyError(prefix + "expected a count of seeds in [1, 1000000]");
+    if (n < 1 || n > 1000000)
+      throw StudyError(prefix + "expected a count of seeds in [1, 1000000]");
     seeds.clear();
     for (unsigned s = 0; s < n; ++s) seeds.push_back(s);
   }
@@ -290,8 +293,8 @@ void ReadFigures(const YAML::Node& node, const std::string& file, Study* study) 
   for (const auto& item : node) {
     const std::string figure = item.IsScalar() ? item.Scalar() : "";
     if (!InCatalog(figure)) {
-      Fail(file, item, "figures", "unknown summary figure '" + figure +
-                                      "' (expected one of: " + CatalogList() + ")");
+      Fail(file, item, "figures",
+           "unknown summary figure '" + figure + "' (expected one of: " + CatalogList() + ")");
     }
     if (std::find(study->figures.begin(), study->figures.end(), figure) != study->figures.end()) {
       Fail(file, item, "figures", "'" + figure + "' is listed twice");
@@ -345,8 +348,8 @@ void ReadPlots(const YAML::Node& node, const std::string& file, Study* study) {
     if (!reader.Has("figure")) Fail(file, node[i], name + ".figure", "expected a summary figure");
     if (!reader.Has("x")) Fail(file, node[i], name + ".x", "expected a varied key");
     if (!InCatalog(plot.figure)) {
-      reader.Fail("figure", "unknown summary figure '" + plot.figure + "' (expected one of: " +
-                                CatalogList() + ")");
+      reader.Fail("figure", "unknown summary figure '" + plot.figure +
+                                "' (expected one of: " + CatalogList() + ")");
     }
     if (plot.x == plot.y) reader.Fail("y", "expected a key other than x");
     study->plots.push_back(plot);
@@ -374,8 +377,10 @@ void ReadSlurm(const YAML::Node& node, const std::string& file, Study* study) {
       "[0-9]+|[0-9]+:[0-9]+|[0-9]+:[0-9]+:[0-9]+|[0-9]+-[0-9]+|[0-9]+-[0-9]+:[0-9]+|"
       "[0-9]+-[0-9]+:[0-9]+:[0-9]+");
   if (reader.Has("time") && !std::regex_match(s.time, kTime)) {
-    reader.Fail("time", "expected a Slurm time limit (MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or "
-                        "D-HH:MM:SS), got '" + s.time + "'");
+    reader.Fail("time",
+                "expected a Slurm time limit (MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or "
+                "D-HH:MM:SS), got '" +
+                    s.time + "'");
   }
   // sbatch(1), --mem: "size[units]", units K, M, G or T (default megabytes)
   if (reader.Has("mem") && !std::regex_match(s.mem, std::regex("[0-9]+[KMGT]?"))) {
@@ -394,9 +399,7 @@ void ReadSlurm(const YAML::Node& node, const std::string& file, Study* study) {
   }
 }
 
-YAML::Node ReadRoot(const std::string& path) {
-  return ParseYaml(ReadScenarioFile(path), path);
-}
+YAML::Node ReadRoot(const std::string& path) { return ParseYaml(ReadScenarioFile(path), path); }
 
 }  // namespace
 
@@ -440,8 +443,7 @@ std::vector<std::string> RangeValues(const std::string& text, const std::string&
   }
   const double start = numbers[0], stop = numbers[1], step = numbers[2];
   if (step == 0) throw StudyError(prefix + "range: the step must not be 0");
-  const bool integers =
-      IsIntegerText(args[0]) && IsIntegerText(args[1]) && IsIntegerText(args[2]);
+  const bool integers = IsIntegerText(args[0]) && IsIntegerText(args[1]) && IsIntegerText(args[2]);
   const int decimals = std::max(Decimals(args[0]), Decimals(args[2]));
   const double scale = std::pow(10.0, decimals);
   std::vector<std::string> values;
@@ -468,8 +470,9 @@ bool IsStudyFile(const std::string& path) {
 Study LoadStudy(const std::string& path) {
   const YAML::Node root = ReadRoot(path);
   if (!root.IsMap()) {
-    throw StudyError(path + ": expected a study: a map with scenarios and grid, list, random or "
-                            "seeds");
+    throw StudyError(path +
+                     ": expected a study: a map with scenarios and grid, list, random or "
+                     "seeds");
   }
   Study study;
   study.source_path = fs::absolute(path).lexically_normal().string();
@@ -480,10 +483,9 @@ Study LoadStudy(const std::string& path) {
       study.name == "..") {
     top.Fail("name", "expected a plain name (no spaces or slashes), got '" + study.name + "'");
   }
-  const std::vector<std::pair<const char*, void (*)(const YAML::Node&, const std::string&,
-                                                      Study*)>>
-      blocks = {{"scenarios", ReadScenarios}, {"grid", ReadGrid},     {"list", ReadList},
-                {"random", ReadRandom},       {"seeds", ReadSeeds},   {"figures", ReadFigures},
+  const std::vector<std::pair<const char*, void (*)(const YAML::Node&, const std::string&, Study*)>>
+      blocks = {{"scenarios", ReadScenarios}, {"grid", ReadGrid},   {"list", ReadList},
+                {"random", ReadRandom},       {"seeds", ReadSeeds}, {"figures", ReadFigures},
                 {"plot", ReadPlots},          {"slurm", ReadSlurm}};
   for (const auto& block : blocks) top.Skip(block.first);
   top.Skip("expect");

@@ -63,8 +63,9 @@ TEST(StudyExpansion, TheProductIsScenariosGridListRandomSeedsTheLastGridKeyFaste
   EXPECT_EQ(runs[23].scenario, 0u);
   EXPECT_EQ(runs[24].scenario, 1u);
   EXPECT_EQ(Joined(runs[24]), Joined(runs[0]));
-  EXPECT_EQ(runs[2].varied, (std::vector<std::pair<std::string, std::string>>{
-                                {"a.x", "1"}, {"a.y", "3"}, {"b", "7"}, {"c", "8"}, {"seed", "10"}}));
+  EXPECT_EQ(runs[2].varied,
+            (std::vector<std::pair<std::string, std::string>>{
+                {"a.x", "1"}, {"a.y", "3"}, {"b", "7"}, {"c", "8"}, {"seed", "10"}}));
   EXPECT_EQ(runs[0].overrides[1].prefix, testing::TestTempDir() + "/study.yaml:2:14: ");
   EXPECT_EQ(runs[0].overrides[0].prefix, "--set ");
   EXPECT_EQ(VariedKeys(s), (std::vector<std::string>{"a.x", "a.y", "b", "c", "seed", "scenario"}));
@@ -212,26 +213,37 @@ TEST(StudyExpansion, TheRunTableAndTheResolvedStudy) {
             "0002  box_press  1     haptics.stiffness_n_per_m=400\n"
             "0003  box_press  2     haptics.stiffness_n_per_m=400\n");
   const std::string box = s.scenarios[0];
-  EXPECT_EQ(StudyResolvedYaml(s, runs, checked),
-            "name: tiny\n"
-            "source: " + s.source_path + "\n"
-            "runs:\n"
-            "  - id: \"0000\"\n"
-            "    scenario: " + box + "\n"
-            "    seed: 1\n"
-            "    overrides: [\"duration_s=1\", \"haptics.stiffness_n_per_m=200\", \"seed=1\"]\n"
-            "  - id: \"0001\"\n"
-            "    scenario: " + box + "\n"
-            "    seed: 2\n"
-            "    overrides: [\"duration_s=1\", \"haptics.stiffness_n_per_m=200\", \"seed=2\"]\n"
-            "  - id: \"0002\"\n"
-            "    scenario: " + box + "\n"
-            "    seed: 1\n"
-            "    overrides: [\"duration_s=1\", \"haptics.stiffness_n_per_m=400\", \"seed=1\"]\n"
-            "  - id: \"0003\"\n"
-            "    scenario: " + box + "\n"
-            "    seed: 2\n"
-            "    overrides: [\"duration_s=1\", \"haptics.stiffness_n_per_m=400\", \"seed=2\"]\n");
+  EXPECT_EQ(
+      StudyResolvedYaml(s, runs, checked),
+      "name: tiny\n"
+      "source: " +
+          s.source_path +
+          "\n"
+          "runs:\n"
+          "  - id: \"0000\"\n"
+          "    scenario: " +
+          box +
+          "\n"
+          "    seed: 1\n"
+          "    overrides: [\"duration_s=1\", \"haptics.stiffness_n_per_m=200\", \"seed=1\"]\n"
+          "  - id: \"0001\"\n"
+          "    scenario: " +
+          box +
+          "\n"
+          "    seed: 2\n"
+          "    overrides: [\"duration_s=1\", \"haptics.stiffness_n_per_m=200\", \"seed=2\"]\n"
+          "  - id: \"0002\"\n"
+          "    scenario: " +
+          box +
+          "\n"
+          "    seed: 1\n"
+          "    overrides: [\"duration_s=1\", \"haptics.stiffness_n_per_m=400\", \"seed=1\"]\n"
+          "  - id: \"0003\"\n"
+          "    scenario: " +
+          box +
+          "\n"
+          "    seed: 2\n"
+          "    overrides: [\"duration_s=1\", \"haptics.stiffness_n_per_m=400\", \"seed=2\"]\n");
 }
 
 }  // namespace

@@ -174,7 +174,8 @@ TEST(StudyLoader, BadInputNamesFileLineAndKey) {
   EXPECT_EQ(ErrorOf("slurm: {extra_sbatch: [qos=short]}\n"),
             "study.yaml:2:24: slurm.extra_sbatch: expected an sbatch option on one line, e.g. "
             "\"--qos=short\"");
-  EXPECT_EQ(ErrorOf("slurm: {nodes: 2}\n").substr(0, 40), "study.yaml:2:9: slurm.nodes: unknown key");
+  EXPECT_EQ(ErrorOf("slurm: {nodes: 2}\n").substr(0, 40),
+            "study.yaml:2:9: slurm.nodes: unknown key");
 }
 
 TEST(StudyLoader, AMissingScenarioIsNamedAtItsLine) {
