@@ -497,6 +497,13 @@ Study LoadStudy(const std::string& path) {
   if (study.scenarios.empty()) {
     throw StudyError(path + ": scenarios: expected the scenario files the study varies");
   }
+  for (const PlotSpec& plot : study.plots) {
+    if (!study.figures.empty() &&
+        std::find(study.figures.begin(), study.figures.end(), plot.figure) == study.figures.end()) {
+      throw StudyError(plot.prefix + "plot: " + plot.figure +
+                       " is not among the study's figures (add it to figures:)");
+    }
+  }
   if (study.figures.empty()) study.figures = FigureCatalog();
   return study;
 }

@@ -166,6 +166,9 @@ TEST(StudyLoader, BadInputNamesFileLineAndKey) {
             "study.yaml:2:8: plot[0].x: expected a varied key");
   EXPECT_EQ(ErrorOf("plot: [{figure: feedback.max_force_n, x: a, y: a}]\n"),
             "study.yaml:2:48: plot[0].y: expected a key other than x");
+  EXPECT_EQ(ErrorOf("figures: [contact.ticks]\nplot: [{figure: feedback.max_force_n, x: a}]\n"),
+            "study.yaml:3:8: plot: feedback.max_force_n is not among the study's figures (add it "
+            "to figures:)");
   EXPECT_EQ(ErrorOf("slurm: {time: 10min}\n"),
             "study.yaml:2:15: slurm.time: expected a Slurm time limit (MM, MM:SS, HH:MM:SS, "
             "D-HH, D-HH:MM or D-HH:MM:SS), got '10min'");
