@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# every test's files go under this build's own folder (gtest's TempDir() reads TEST_TMPDIR), so two
+# builds running their suites on one machine never share a path
+set(TELEOP_TEST_TMPDIR ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+file(MAKE_DIRECTORY ${TELEOP_TEST_TMPDIR})
+set(TELEOP_TEST_ENV "TEST_TMPDIR=${TELEOP_TEST_TMPDIR}")
+
 add_library(teleop_test_support STATIC
   support/allocation_counter.cc
   support/dynamixel_emulator.cc
@@ -50,7 +56,8 @@ add_executable(core_tests
 )
 target_link_libraries(core_tests PRIVATE teleop_core teleop_test_support GTest::gtest_main
   teleop_warnings)
-gtest_discover_tests(core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(core_tests PROPERTIES LABELS unit ENVIRONMENT "${TELEOP_TEST_ENV}"
+  DISCOVERY_TIMEOUT 30)
 
 # app: models, loaders, MuJoCo, command line
 add_executable(app_tests
@@ -94,7 +101,8 @@ add_executable(app_tests
 target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(app_tests PRIVATE teleop_app teleop_test_support teleop_kdl_support
   teleop_ipopt_support GTest::gtest_main teleop_warnings)
-gtest_discover_tests(app_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(app_tests PROPERTIES LABELS unit ENVIRONMENT "${TELEOP_TEST_ENV}"
+  DISCOVERY_TIMEOUT 30)
 
 # the Touch backend (app/hardware/touch_device.cc) compiled against an emulator of the OpenHaptics
 # HD API, always, so CI checks the real backend code without OpenHaptics installed
@@ -109,7 +117,8 @@ add_executable(touch_tests
 target_include_directories(touch_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(touch_tests PRIVATE openhaptics_emulator teleop_core teleop_test_support
   GTest::gtest_main teleop_warnings)
-gtest_discover_tests(touch_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(touch_tests PROPERTIES LABELS unit ENVIRONMENT "${TELEOP_TEST_ENV}"
+  DISCOVERY_TIMEOUT 30)
 
 # integration: the shipped scenarios run headless, judged on summary and log
 add_executable(integration_tests
@@ -122,14 +131,16 @@ target_link_libraries(integration_tests PRIVATE teleop_app teleop_test_support G
 # the interrupt tests signal a child `teleop run`: the built binary
 add_dependencies(integration_tests teleop)
 target_compile_definitions(integration_tests PRIVATE TELEOP_BINARY="$<TARGET_FILE:teleop>")
-gtest_discover_tests(integration_tests PROPERTIES LABELS integration DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(integration_tests PROPERTIES LABELS integration ENVIRONMENT "${TELEOP_TEST_ENV}"
+  DISCOVERY_TIMEOUT 30)
 
 # render: off-screen frames and video, only in builds that can render
 if(TELEOP_WITH_RENDER)
   add_executable(render_tests render/render_test.cc)
   target_link_libraries(render_tests PRIVATE teleop_app teleop_test_support GTest::gtest_main
     teleop_warnings)
-  gtest_discover_tests(render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 30)
+  gtest_discover_tests(render_tests PROPERTIES LABELS render ENVIRONMENT "${TELEOP_TEST_ENV}"
+  DISCOVERY_TIMEOUT 30)
 endif()
 
 add_subdirectory(bench)
