@@ -23,6 +23,7 @@ target_link_libraries(teleop_build_info PRIVATE teleop_warnings)
 
 # teleop_app: everything with a file, a model format, a simulator or a command line.
 add_library(teleop_app STATIC
+  cli/check_command.cc
   cli/cli.cc
   cli/filter_command.cc
   cli/run_command.cc
@@ -44,6 +45,7 @@ add_library(teleop_app STATIC
   report/atomic_file.cc
   report/csv_log_writer.cc
   report/json_writer.cc
+  report/junit_writer.cc
   report/plots.cc
   report/udp_telemetry.cc
   run/run_metrics.cc
@@ -64,6 +66,8 @@ add_library(teleop_app STATIC
   sim/mujoco_robot.cc
   sim/mujoco_world.cc
   sim/scene_model.cc
+  study/check.cc
+  study/results_table.cc
 )
 target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

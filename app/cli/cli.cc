@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/build_info.h"
+#include "app/cli/check_command.h"
 #include "app/cli/filter_command.h"
 #include "app/cli/fk_command.h"
 #include "app/cli/report_exception.h"
@@ -120,6 +121,8 @@ int Dispatch(int argc, const char* const* argv, std::ostream& out, std::ostream&
   CLI::App* seiko = AddSeikoCommand(&app, &seiko_options);
   RunCommandOptions validate_options;
   CLI::App* validate = AddValidateCommand(&app, &validate_options);
+  CheckCommandOptions check_options;
+  CLI::App* check = AddCheckCommand(&app, &check_options);
 
   try {
     app.parse(argc, argv);
@@ -149,6 +152,7 @@ int Dispatch(int argc, const char* const* argv, std::ostream& out, std::ostream&
     if (*run) return RunRun(run_options, out_is_terminal, out, err);
     if (*validate) return RunValidate(validate_options, out, err);
     if (*seiko) return RunSeiko(seiko_options, out, err);
+    if (*check) return RunCheck(check_options, out, err);
   } catch (...) {
     return ReportException(command, err);
   }
