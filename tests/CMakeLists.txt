@@ -54,6 +54,10 @@ gtest_discover_tests(core_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 
 # app: models, loaders, MuJoCo, command line
 add_executable(app_tests
+  app/check_command_test.cc
+  app/check_compare_test.cc
+  app/check_inputs_test.cc
+  app/check_junit_test.cc
   app/cli_test.cc
   app/dynamixel_bus_test.cc
   app/dynamixel_protocol_test.cc

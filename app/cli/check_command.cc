@@ -16,12 +16,14 @@ CLI::App* AddCheckCommand(CLI::App* root, CheckCommandOptions* options) {
   check->add_option("results", options->results_path, "results.csv of a study or summary.json")
       ->required();
   check->add_option("--baseline", options->baseline_path, "the baseline YAML file")->required();
-  check->add_option("--rtol", options->rtol,
-                    "relative tolerance of every figure without its own entry in the baseline's "
-                    "tolerances (default: tolerances.default, else 1e-9)")
+  check
+      ->add_option("--rtol", options->rtol,
+                   "relative tolerance of every figure without its own entry in the baseline's "
+                   "tolerances (default: tolerances.default, else 1e-9)")
       ->check(CLI::NonNegativeNumber);
-  check->add_option("--atol", options->atol,
-                    "absolute tolerance, likewise (default: tolerances.default, else 1e-12)")
+  check
+      ->add_option("--atol", options->atol,
+                   "absolute tolerance, likewise (default: tolerances.default, else 1e-12)")
       ->check(CLI::NonNegativeNumber);
   CLI::Option* junit =
       check->add_option("--junit", options->junit_path, "also write JUnit XML to this file");
@@ -57,8 +59,7 @@ int RunCheck(const CheckCommandOptions& options, std::ostream& out, std::ostream
   const Baseline baseline = ReadBaseline(options.baseline_path);
   const CheckReport report = Compare(results, baseline, {options.rtol, options.atol});
   if (!options.junit_path.empty()) {
-    WriteJUnitXml(options.junit_path, "teleop check",
-                  {CheckJUnitSuite(report, UtcTimestamp())});
+    WriteJUnitXml(options.junit_path, "teleop check", {CheckJUnitSuite(report, UtcTimestamp())});
   }
   out << CheckReportText(report);
   return report.Regressed() ? kExitExpectationFailed : kExitOk;

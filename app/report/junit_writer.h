@@ -44,8 +44,8 @@ struct JUnitTestSuite {
   std::string timestamp;  ///< ISO 8601 without zone, "YYYY-MM-DDTHH:MM:SS" (UTC)
   std::vector<JUnitTestCase> cases;
 
-  int failures() const;  ///< cases with a failure and no error
-  int errors() const;    ///< cases with an error
+  int failures() const;   ///< cases with a failure and no error
+  int errors() const;     ///< cases with an error
   double time_s() const;  ///< the sum of the cases' times
 };
 

@@ -86,9 +86,9 @@ std::string Short(double value) {
 
 std::string YamlKey(const std::string& key) {
   // plain scalars are fine for dotted names and run ids of letters, digits, _ - . /
-  const bool plain = !key.empty() && key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJ"
-                                                           "KLMNOPQRSTUVWXYZ0123456789_-./") ==
-                                         std::string::npos;
+  const bool plain = !key.empty() && key.find_first_not_of(
+                                         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJ"
+                                         "KLMNOPQRSTUVWXYZ0123456789_-./") == std::string::npos;
   if (plain && key != "null" && key != "true" && key != "false") return key;
   std::string quoted = "\"";
   for (char c : key) {
@@ -120,7 +120,8 @@ const BaselineRun* Baseline::Find(const std::string& id) const {
 Baseline ReadBaseline(const std::string& path) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) {
-    throw BaselineError(path + ": cannot read the baseline (missing, or not a regular file); "
+    throw BaselineError(path +
+                        ": cannot read the baseline (missing, or not a regular file); "
                         "--update-baseline writes one");
   }
   std::ifstream in(path, std::ios::binary);
@@ -191,7 +192,8 @@ Baseline ReadBaseline(const std::string& path) {
           for (const auto& figure : entry.second) {
             const std::string name = figure.first.Scalar();
             const std::string key = "runs." + run.id + "." + name;
-            if (!names.insert(name).second) Fail(path, LineOf(figure.first), key + ": appears twice");
+            if (!names.insert(name).second)
+              Fail(path, LineOf(figure.first), key + ": appears twice");
             if (figure.second.IsMap() || figure.second.IsSequence()) {
               Fail(path, LineOf(figure.second),
                    key + ": expected a number or null (figures are dotted names, not nested)");
@@ -428,8 +430,8 @@ JUnitTestSuite CheckJUnitSuite(const CheckReport& report, const std::string& tim
     }
     for (const FigureChange& change : run.changes) {
       const std::string line = change.Describe();
-      const bool whole_run = change.kind == ChangeKind::kRunAppeared ||
-                             change.kind == ChangeKind::kRunDisappeared;
+      const bool whole_run =
+          change.kind == ChangeKind::kRunAppeared || change.kind == ChangeKind::kRunDisappeared;
       c.failures.push_back({line, whole_run ? "changed run" : "changed figure",
                             line + "\nbaseline: " + report.baseline_path});
     }

@@ -102,12 +102,12 @@ Tolerance ToleranceFor(const Baseline& baseline, const ToleranceOverride& overri
                        const std::string& figure);
 
 enum class ChangeKind {
-  kOutsideTolerance,  ///< both numbers, too far apart
-  kNullChanged,       ///< null in one, a number in the other
-  kFigureAppeared,    ///< only in the results
-  kFigureDisappeared, ///< only in the baseline
-  kRunAppeared,       ///< the run is only in the results
-  kRunDisappeared,    ///< the run is only in the baseline
+  kOutsideTolerance,   ///< both numbers, too far apart
+  kNullChanged,        ///< null in one, a number in the other
+  kFigureAppeared,     ///< only in the results
+  kFigureDisappeared,  ///< only in the baseline
+  kRunAppeared,        ///< the run is only in the results
+  kRunDisappeared,     ///< the run is only in the baseline
 };
 
 struct FigureChange {
@@ -144,6 +144,9 @@ struct CheckReport {
 /// Compares every run of `results` with `baseline`. The report points into `results`.
 CheckReport Compare(const ResultsTable& results, const Baseline& baseline,
                     const ToleranceOverride& override_);
+/// The report would point into a temporary.
+CheckReport Compare(ResultsTable&& results, const Baseline& baseline,
+                    const ToleranceOverride& override_) = delete;
 
 /// What `teleop check` prints: a table of the changes (run, figure, baseline, now, difference,
 /// tolerance; columns aligned), the runs that failed or ended in error, and a last line with the

@@ -196,7 +196,8 @@ const NamedFigure* RunRecord::Find(const std::string& name) const {
 ResultsTable ReadResultsCsv(const std::string& path) {
   const std::string text = Slurp(path);
   const std::vector<CsvRecord> records = SplitCsv(path, text);
-  if (records.empty()) Fail(path, 1, "empty file; expected the header id,scenario,seed,...,status,message,...,wall_s");
+  if (records.empty())
+    Fail(path, 1, "empty file; expected the header id,scenario,seed,...,status,message,...,wall_s");
   const std::vector<std::string>& header = records.front().fields;
   const auto column = [&](const std::string& name) -> int {
     for (std::size_t c = 0; c < header.size(); ++c) {
@@ -326,7 +327,8 @@ ResultsTable ReadSummaryJson(const std::string& path) {
       ExpectationOutcome e;
       e.name = item["name"].Scalar();
       const std::string ok = item["ok"].Scalar();
-      if (ok != "true" && ok != "false") Fail(path, LineOf(item["ok"]), "ok: expected true or false");
+      if (ok != "true" && ok != "false")
+        Fail(path, LineOf(item["ok"]), "ok: expected true or false");
       e.ok = ok == "true";
       if (item["value"]) e.value = JsonNumber(path, item["value"], e.name + ".value");
       if (item["min"]) e.min = JsonNumber(path, item["min"], e.name + ".min");
@@ -355,7 +357,8 @@ ResultsTable ReadResults(const std::string& path) {
   const std::string extension = fs::path(path).extension().string();
   if (extension == ".csv") return ReadResultsCsv(path);
   if (extension == ".json") return ReadSummaryJson(path);
-  throw ResultsError(path + ": expected a study's results.csv or a run's summary.json (by its "
+  throw ResultsError(path +
+                     ": expected a study's results.csv or a run's summary.json (by its "
                      "extension, .csv or .json)");
 }
 

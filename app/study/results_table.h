@@ -79,14 +79,14 @@ struct ExpectationOutcome {
 struct RunRecord {
   std::string id;
   std::string scenario;
-  std::string seed;                  ///< as written; empty if none
-  std::vector<std::string> varied;   ///< aligned with ResultsTable::varied_keys
+  std::string seed;                 ///< as written; empty if none
+  std::vector<std::string> varied;  ///< aligned with ResultsTable::varied_keys
   RunStatus status{RunStatus::kOk};
   std::string message;
   std::vector<NamedFigure> figures;  ///< in file order
   std::optional<double> wall_s;
   std::vector<ExpectationOutcome> expectations;
-  int line{0};                       ///< where the run is in its file (1-based)
+  int line{0};  ///< where the run is in its file (1-based)
 
   /// The figure called `name`, or null if the run has none of that name.
   const NamedFigure* Find(const std::string& name) const;
