@@ -113,6 +113,7 @@ gtest_discover_tests(touch_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 
 # integration: the shipped scenarios run headless, judged on summary and log
 add_executable(integration_tests
+  integration/baseline_test.cc
   integration/interrupt_test.cc
   integration/run_outcome_test.cc
   integration/scenario_regression_test.cc

@@ -1,0 +1,27 @@
+# teleop check baseline (app/study/check.h), written by teleop check
+# --update-baseline from tremor_filtering/summary.json
+tolerances:
+  # |now - baseline| <= atol + rtol*|baseline| (app/study/check.h). The simulation is
+  # deterministic: the same binary gives the same bits. The band only admits what another
+  # compiler, CPU or vector width may change in the last bits of a value after thousands of ticks.
+  default: {rtol: 1.0e-9, atol: 1.0e-12}
+runs:
+  tremor_filtering:
+    ticks: 8000
+    tracking.rmse_m: 0.006468594458682724
+    tracking.max_m: 0.010628796652825517
+    tracking.rmse_after_1s_m: 0.006647218473395584
+    contact.first_contact_s: null
+    contact.max_force_n: 0
+    contact.ticks: 0
+    feedback.max_force_n: 0
+    feedback.free_space_rms_n: 0
+    feedback.raw_free_space_rms_n: 0.7154717360825154
+    feedback.contact_mean_n: null
+    feedback.saturated_ticks: 0
+    feedback.rise_after_contact_s: null
+    feedback.final_n: 0
+    filter.raw_jitter_m: 0.0007258480152284645
+    filter.filtered_jitter_m: 0.00017236626470563688
+    filter.lag_s: 0.083
+    input.stale_fraction: 0
