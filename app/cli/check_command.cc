@@ -33,8 +33,8 @@ CLI::App* AddCheckCommand(CLI::App* root, CheckCommandOptions* options) {
       ->excludes(junit);
   check->footer(
       "A figure is unchanged if |now - baseline| <= atol + rtol*|baseline| (or both are null).\n"
-      "Timing figures (wall_s, real_time_factor, render.fps, timing.*, pacer.*) are never\n"
-      "compared. Exit 0: no change and every run ok; 1: a change, a failed expectation or a run\n"
+      "Timing figures (wall_s, real_time_factor, render.fps, timing.*, pacer.*, telemetry.*)\n"
+      "are never compared. Exit 0: no change and every run ok; 1: a change, a failed expectation or a run\n"
       "in error; 2: bad input; 3: an output could not be written.");
   return check;
 }

@@ -394,7 +394,8 @@ std::string CheckReportText(const CheckReport& report) {
   }
   const std::size_t n_runs = report.results == nullptr ? 0 : report.results->runs.size();
   out += "teleop check: " + std::to_string(n_runs) + (n_runs == 1 ? " run, " : " runs, ") +
-         std::to_string(report.figures_compared) + " figures compared with " +
+         std::to_string(report.figures_compared) +
+         (report.figures_compared == 1 ? " figure" : " figures") + " compared with " +
          report.baseline_path + ": ";
   if (!report.Regressed()) return out + "no changes\n";
   out += std::to_string(report.changes) + (report.changes == 1 ? " change, " : " changes, ") +

@@ -17,7 +17,8 @@
 ///
 /// `runs` is required (a map of run ids, each a map of dotted figure names to a number or null);
 /// `tolerances` is optional; no other top-level key is allowed. Timing figures (IsTimingFigure:
-/// wall_s, real_time_factor, render.fps, timing.*, pacer.*) are never written nor compared.
+/// wall_s, real_time_factor, render.fps, timing.*, pacer.*, telemetry.*) are never written nor
+/// compared.
 ///
 /// ## The comparison (the rule of pytest-regressions / numpy.isclose)
 ///

@@ -401,7 +401,8 @@ bool IsTimingFigure(const std::string& name) {
     rest = rest.substr(dot + 1);
   }
   return rest == "wall_s" || rest == "real_time_factor" || rest == "render.fps" ||
-         rest.rfind("timing.", 0) == 0 || rest.rfind("pacer.", 0) == 0;
+         rest.rfind("timing.", 0) == 0 || rest.rfind("pacer.", 0) == 0 ||
+         rest.rfind("telemetry.", 0) == 0;
 }
 
 }  // namespace teleop::app

@@ -114,8 +114,9 @@ ResultsTable ReadResults(const std::string& path);
 std::string ResultsCsvText(const ResultsTable& table);
 
 /// Figures that measure the machine rather than the simulation, never compared with a baseline:
-/// `wall_s`, `real_time_factor`, `render.fps`, everything under `timing.` and `pacer.`, and the
-/// same below a variant ("variants.<name>.wall_s", ...).
+/// `wall_s`, `real_time_factor`, `render.fps`, everything under `timing.` and `pacer.` (clocks),
+/// everything under `telemetry.` (datagrams sent or dropped depend on the network), and the same
+/// below a variant ("variants.<name>.wall_s", ...).
 bool IsTimingFigure(const std::string& name);
 
 }  // namespace teleop::app
