@@ -163,7 +163,7 @@ TEST(CliTest, AMissingCommandOrScenarioPointsToTheHelp) {
   CliResult r = RunTeleop({});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_EQ(r.err,
-            "teleop: a command is required (fk, filter, run, seiko, validate)\n"
+            "teleop: a command is required (fk, filter, run, seiko, validate, check)\n"
             "Run 'teleop --help' for usage.\n");
   for (const char* command : {"run", "validate"}) {
     r = RunTeleop({command});
