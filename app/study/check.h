@@ -32,8 +32,9 @@
 ///
 /// The defaults are tight on purpose: the simulation is deterministic (the same binary gives the
 /// same bits), so any difference beyond rounding is a change of behaviour. rtol 1e-9 still admits
-/// what a different compiler or CPU may legitimately change (FMA contraction, libm's last bit,
-/// amplified by thousands of ticks of a damped simulation: many orders of magnitude below 1e-9).
+/// what a different compiler or CPU may legitimately change (FMA contraction, vector width,
+/// amplified by thousands of ticks of a damped simulation): a -march=native build moved the
+/// shipped scenarios' figures by at most 6.3e-13 relative (README.md, "Baselines").
 
 #include <optional>
 #include <string>

@@ -3,7 +3,9 @@
 tolerances:
   # |now - baseline| <= atol + rtol*|baseline| (app/study/check.h). The simulation is
   # deterministic: the same binary gives the same bits. The band only admits what another
-  # compiler, CPU or vector width may change in the last bits of a value after thousands of ticks.
+  # compiler, CPU or vector width may change in the last bits of a value after thousands of ticks:
+  # a -march=native -ffp-contract=fast build (AVX-512, FMA) moved 35 of the 135 figures of the
+  # shipped scenarios, by at most 6.3e-13 relative and 3.5e-13 absolute (README.md, "Baselines").
   default: {rtol: 1.0e-9, atol: 1.0e-12}
 runs:
   free_motion:
