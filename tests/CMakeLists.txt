@@ -61,6 +61,10 @@ gtest_discover_tests(core_tests PROPERTIES LABELS unit ENVIRONMENT "${TELEOP_TES
 
 # app: models, loaders, MuJoCo, command line
 add_executable(app_tests
+  app/check_command_test.cc
+  app/check_compare_test.cc
+  app/check_inputs_test.cc
+  app/check_junit_test.cc
   app/cli_test.cc
   app/dynamixel_bus_test.cc
   app/dynamixel_protocol_test.cc
@@ -122,6 +126,7 @@ gtest_discover_tests(touch_tests PROPERTIES LABELS unit ENVIRONMENT "${TELEOP_TE
 
 # integration: the shipped scenarios run headless, judged on summary and log
 add_executable(integration_tests
+  integration/baseline_test.cc
   integration/interrupt_test.cc
   integration/run_outcome_test.cc
   integration/scenario_regression_test.cc

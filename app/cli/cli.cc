@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/build_info.h"
+#include "app/cli/check_command.h"
 #include "app/cli/filter_command.h"
 #include "app/cli/fk_command.h"
 #include "app/cli/report_exception.h"
@@ -123,6 +124,8 @@ int Dispatch(int argc, const char* const* argv, std::ostream& out, std::ostream&
   CLI::App* validate = AddValidateCommand(&app, &validate_options);
   SweepOptions sweep_options;
   CLI::App* sweep = AddSweepCommand(&app, &sweep_options);
+  CheckCommandOptions check_options;
+  CLI::App* check = AddCheckCommand(&app, &check_options);
 
   try {
     app.parse(argc, argv);
@@ -153,6 +156,7 @@ int Dispatch(int argc, const char* const* argv, std::ostream& out, std::ostream&
     if (*validate) return RunValidate(validate_options, out, err);
     if (*seiko) return RunSeiko(seiko_options, out, err);
     if (*sweep) return RunSweep(sweep_options, out, err);
+    if (*check) return RunCheck(check_options, out, err);
   } catch (...) {
     return ReportException(command, err);
   }
