@@ -16,6 +16,7 @@ runs:
     contact.first_contact_s: 2.621
     contact.max_force_n: 15.55414782839652
     contact.ticks: 3073
+    contact.force_oscillation_n: 0.2991489476560391
     feedback.max_force_n: 3.3
     feedback.free_space_rms_n: 0
     feedback.raw_free_space_rms_n: 2.1103910766483356
@@ -23,7 +24,13 @@ runs:
     feedback.saturated_ticks: 2787
     feedback.rise_after_contact_s: 0.04499999999999993
     feedback.final_n: 0
+    feedback.rendered_stiffness_n_per_m: 394.04261061731415
+    feedback.transparency: 0.32327130183684666
+    feedback.saturated_fraction: 0.9069313374552554
+    feedback.force_lag_s: 0.072
     filter.raw_jitter_m: null
     filter.filtered_jitter_m: null
     filter.lag_s: null
     input.stale_fraction: 0
+    haptics.energy_j: -0.047455582682879804
+    haptics.min_energy_j: -0.04749998091685422

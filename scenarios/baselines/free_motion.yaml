@@ -16,6 +16,7 @@ runs:
     contact.first_contact_s: null
     contact.max_force_n: 0
     contact.ticks: 0
+    contact.force_oscillation_n: null
     feedback.max_force_n: 0
     feedback.free_space_rms_n: 0
     feedback.raw_free_space_rms_n: 3.2274387728433362
@@ -23,7 +24,13 @@ runs:
     feedback.saturated_ticks: 0
     feedback.rise_after_contact_s: null
     feedback.final_n: 0
+    feedback.rendered_stiffness_n_per_m: null
+    feedback.transparency: null
+    feedback.saturated_fraction: null
+    feedback.force_lag_s: null
     filter.raw_jitter_m: null
     filter.filtered_jitter_m: null
     filter.lag_s: null
     input.stale_fraction: 0
+    haptics.energy_j: 0
+    haptics.min_energy_j: 0

@@ -16,6 +16,7 @@ runs:
     contact.first_contact_s: 3.223
     contact.max_force_n: 5.095926866149481
     contact.ticks: 4116
+    contact.force_oscillation_n: 0.09183240609437153
     feedback.max_force_n: 3.3
     feedback.free_space_rms_n: 0
     feedback.raw_free_space_rms_n: 2.0592258850884035
@@ -23,10 +24,16 @@ runs:
     feedback.saturated_ticks: 3214
     feedback.rise_after_contact_s: 0.0860000000000003
     feedback.final_n: 0
+    feedback.rendered_stiffness_n_per_m: 398.402236546676
+    feedback.transparency: 0.43031026584999726
+    feedback.saturated_fraction: 0.7808551992225462
+    feedback.force_lag_s: 0.069
     filter.raw_jitter_m: 0
     filter.filtered_jitter_m: 0.000621040835183793
     filter.lag_s: 0.145
     input.stale_fraction: 0
+    haptics.energy_j: -0.02856176599643287
+    haptics.min_energy_j: -0.02856176599643287
     seiko.max_residual_n_m: 4.854876269888565e-07
     seiko.max_torque_ratio: 0.36008784094452145
     seiko.max_effort_ratio: 0.3547129367490722

@@ -16,6 +16,7 @@ runs:
     contact.first_contact_s: null
     contact.max_force_n: 0
     contact.ticks: 0
+    contact.force_oscillation_n: null
     feedback.max_force_n: 0
     feedback.free_space_rms_n: 0
     feedback.raw_free_space_rms_n: 0.7154717360825154
@@ -23,7 +24,13 @@ runs:
     feedback.saturated_ticks: 0
     feedback.rise_after_contact_s: null
     feedback.final_n: 0
+    feedback.rendered_stiffness_n_per_m: null
+    feedback.transparency: null
+    feedback.saturated_fraction: null
+    feedback.force_lag_s: null
     filter.raw_jitter_m: 0.0007258480152284645
     filter.filtered_jitter_m: 0.00017236626470563688
     filter.lag_s: 0.083
     input.stale_fraction: 0
+    haptics.energy_j: 0
+    haptics.min_energy_j: 0
