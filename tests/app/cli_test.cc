@@ -338,13 +338,14 @@ TEST(CliRunTest, SeveralScenariosAreAllCheckedBeforeAnyRuns) {
 }
 
 TEST(CliRunTest, ATestCannotRunTheRealArm) {
-  // the default robot.port is the U2D2's /dev/ttyDXL: RunTeleop refuses before anything opens
+  // the default robot.port is the U2D2's /dev/ttyDXL: RunTeleop asks RealDevicePort first and
+  // refuses. Only the guard itself is exercised here, never RunTeleop with a real port: if the
+  // guard broke, such a test would itself open the device it is meant to protect.
   static const std::string scenario = SourceTreeRoot() + "/scenarios/free_motion.yaml";
-  EXPECT_NONFATAL_FAILURE(RunTeleop({"run", scenario, "--backend", "hardware"}),
-                          "would open the real device /dev/ttyDXL");
-  EXPECT_NONFATAL_FAILURE(RunTeleop({"run", scenario, "--set", "robot.backend=hardware", "--set",
+  EXPECT_EQ(testing::RealDevicePort({"run", scenario, "--backend", "hardware"}), "/dev/ttyDXL");
+  EXPECT_EQ(testing::RealDevicePort({"run", scenario, "--set", "robot.backend=hardware", "--set",
                                      "robot.port=/dev/ttyUSB0"}),
-                          "/dev/ttyUSB0");
+            "/dev/ttyUSB0");
   EXPECT_EQ(testing::RealDevicePort({"run", scenario, "--backend", "hardware", "--set",
                                      "robot.port=" + testing::TestTempDir() + "/ttyDXL"}),
             "");
