@@ -17,6 +17,7 @@
 #include "app/cli/suggest.h"
 #include "app/model/source_tree.h"
 #include "app/model/urdf_chain_loader.h"
+#include "app/scenario/scenario.h"
 #include "core/dynamics/gravity.h"
 #include "core/dynamics/static_derivatives.h"
 #include "tests/support/run_cli.h"
@@ -338,18 +339,23 @@ TEST(CliRunTest, SeveralScenariosAreAllCheckedBeforeAnyRuns) {
 }
 
 TEST(CliRunTest, ATestCannotRunTheRealArm) {
-  // the default robot.port is the U2D2's /dev/ttyDXL: RunTeleop asks RealDevicePort first and
-  // refuses. Only the guard itself is exercised here, never RunTeleop with a real port: if the
-  // guard broke, such a test would itself open the device it is meant to protect.
+  // RunTeleop asks RealDevicePort first and refuses whatever it names. Only the guard itself is
+  // exercised here, never RunTeleop with a port outside the allowed places: if the guard broke,
+  // such a test would itself open the device it is meant to protect. No device path is written
+  // here either: the default port comes from the scenario's defaults, and "outside the test's
+  // folder" is shown with a path that is no device.
   static const std::string scenario = SourceTreeRoot() + "/scenarios/free_motion.yaml";
-  EXPECT_EQ(testing::RealDevicePort({"run", scenario, "--backend", "hardware"}), "/dev/ttyDXL");
+  const std::string default_port = RobotConfig{}.port;
+  ASSERT_FALSE(default_port.empty());
+  EXPECT_EQ(testing::RealDevicePort({"run", scenario, "--backend", "hardware"}), default_port);
+  const std::string elsewhere = "/nonexistent/teleop_test_port";  // not in TestTempDir()
   EXPECT_EQ(testing::RealDevicePort({"run", scenario, "--set", "robot.backend=hardware", "--set",
-                                     "robot.port=/dev/ttyUSB0"}),
-            "/dev/ttyUSB0");
+                                     "robot.port=" + elsewhere}),
+            elsewhere);
   EXPECT_EQ(testing::RealDevicePort({"run", scenario, "--backend", "hardware", "--set",
-                                     "robot.port=" + testing::TestTempDir() + "/ttyDXL"}),
+                                     "robot.port=" + testing::TestTempDir() + "/port"}),
             "");
-  EXPECT_EQ(testing::RealDevicePort({"run", scenario, "--set", "robot.port=/dev/ttyUSB0"}), "");
+  EXPECT_EQ(testing::RealDevicePort({"run", scenario, "--set", "robot.port=" + elsewhere}), "");
   EXPECT_EQ(testing::RealDevicePort({"validate", scenario, "--backend", "hardware"}), "");
 }
 
