@@ -1,7 +1,6 @@
 // `teleop` run in-process: output format, usage errors and exit codes.
 #include "app/cli/cli.h"
 
-#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
