@@ -69,6 +69,10 @@ add_library(teleop_app STATIC
   sim/mujoco_world.cc
   sim/scene_model.cc
   study/check.cc
+  study/local_launcher.cc
+  study/slurm_launcher.cc
+  study/study_results.cc
+  study/worker_pool.cc
   study/results_table.cc
   study/study_expansion.cc
   study/study_loader.cc

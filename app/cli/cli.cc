@@ -155,7 +155,7 @@ int Dispatch(int argc, const char* const* argv, std::ostream& out, std::ostream&
     if (*run) return RunRun(run_options, out_is_terminal, out, err);
     if (*validate) return RunValidate(validate_options, out, err);
     if (*seiko) return RunSeiko(seiko_options, out, err);
-    if (*sweep) return RunSweep(sweep_options, out, err);
+    if (*sweep) return RunSweep(sweep_options, out_is_terminal, out, err);
     if (*check) return RunCheck(check_options, out, err);
   } catch (...) {
     return ReportException(command, err);

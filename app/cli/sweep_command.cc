@@ -1,17 +1,121 @@
 #include "app/cli/sweep_command.h"
 
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "app/model/source_tree.h"
+#include "app/report/atomic_file.h"
+#include "app/run/interrupt.h"
+#include "app/scenario/scenario_loader.h"
+#include "app/study/local_launcher.h"
+#include "app/study/slurm_launcher.h"
 #include "app/study/study_expansion.h"
 #include "app/study/study_loader.h"
+#include "app/study/study_results.h"
 #include "app/teleop_error.h"
 
 namespace teleop::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string NotEmpty(const std::string& value) {
+  return value.empty() ? "expected a path, got an empty string" : "";
+}
+
+KeepOutputs ParseKeep(const std::string& text) {
+  if (text == "logs") return KeepOutputs::kLogs;
+  if (text == "all") return KeepOutputs::kAll;
+  return KeepOutputs::kSummaries;  // CLI11 has checked it is one of the three
+}
+
+Study LoadSweepStudy(const SweepOptions& options) {
+  const bool is_study = IsStudyFile(options.files.front());
+  if (is_study && options.files.size() > 1) {
+    throw StudyError(options.files.front() +
+                     ": a study file names its scenarios; give it alone, not with other files");
+  }
+  for (std::size_t i = 1; i < options.files.size(); ++i) {
+    if (IsStudyFile(options.files[i])) {
+      throw StudyError(options.files[i] + ": a study file must be given alone, not in a suite");
+    }
+  }
+  Study study = is_study ? LoadStudy(options.files.front()) : SuiteStudy(options.files);
+  for (const std::string& grid : options.grid) AddGridOption(grid, &study);
+  if (!options.seeds.empty()) SetSeedsOption(options.seeds, &study);
+  for (const std::string& set : options.set) AddSetOption(set, &study);
+  // the command line's batch settings over the study's slurm: block
+  const SlurmSpec& flags = options.slurm;
+  SlurmSpec& spec = study.slurm;
+  if (!flags.partition.empty()) spec.partition = flags.partition;
+  if (!flags.time.empty()) spec.time = flags.time;
+  if (!flags.mem.empty()) spec.mem = flags.mem;
+  if (flags.cpus_per_task > 0) spec.cpus_per_task = flags.cpus_per_task;
+  if (flags.max_parallel > 0) spec.max_parallel = flags.max_parallel;
+  if (flags.runs_per_task > 0) spec.runs_per_task = flags.runs_per_task;
+  spec.extra_sbatch.insert(spec.extra_sbatch.end(), flags.extra_sbatch.begin(),
+                           flags.extra_sbatch.end());
+  return study;
+}
+
+/// The study's arguments as a Slurm task re-reads them: absolute files, then the options.
+std::vector<std::string> StudyArgs(const SweepOptions& options) {
+  std::vector<std::string> args;
+  for (const std::string& f : options.files) args.push_back(fs::absolute(f).lexically_normal());
+  for (const std::string& g : options.grid) args.insert(args.end(), {"--grid", g});
+  if (!options.seeds.empty()) args.insert(args.end(), {"--seeds", options.seeds});
+  for (const std::string& s : options.set) args.insert(args.end(), {"--set", s});
+  return args;
+}
+
+std::string ThisProgram() {
+  std::error_code error;
+  const fs::path self = fs::read_symlink("/proc/self/exe", error);
+  if (error) throw DeviceIoError("--launcher slurm: cannot find this program (/proc/self/exe)");
+  return self.string();
+}
+
+/// Every run's expected scenario.resolved.yaml (what makes a run folder complete).
+std::vector<std::string> ResolvedYamls(const Study& study, const StudyScenarios& scenarios,
+                                       const std::vector<StudyRun>& runs) {
+  std::vector<std::string> texts;
+  texts.reserve(runs.size());
+  for (const StudyRun& run : runs) {
+    texts.push_back(ResolvedYaml(StudyRunScenario(scenarios, study, run)));
+  }
+  return texts;
+}
+
+/// results.csv, results.json and the plots of `runs`; prints the headline; returns the exit code.
+int WriteStudyResults(const Study& study, const StudyScenarios& scenarios,
+                      const std::vector<StudyRun>& runs, const std::vector<CheckedRun>& checked,
+                      const std::string& root, bool quiet, std::ostream& out) {
+  const ResultsTable table = CollectResults(study, scenarios, runs, checked, root);
+  WriteResults(table, root);
+  std::size_t ok = 0, failed = 0, errors = 0;
+  for (const RunRecord& r : table.runs) {
+    ok += r.status == RunStatus::kOk;
+    failed += r.status == RunStatus::kFailed;
+    errors += r.status == RunStatus::kError;
+  }
+  if (!quiet) {
+    out << study.name << ": " << table.runs.size() << (table.runs.size() == 1 ? " run" : " runs")
+        << ": " << ok << " ok, " << failed << " failed, " << errors
+        << (errors == 1 ? " error" : " errors") << " -> " << root << "/results.csv\n";
+  }
+  return ResultsExitCode(table);
+}
+
+}  // namespace
 
 CLI::App* AddSweepCommand(CLI::App* root, SweepOptions* options) {
   CLI::App* sweep = root->add_subcommand(
       "sweep",
-      "Expand a study (or a suite of scenarios) into runs, check every run's scenario in full and "
-      "print the run table (id, scenario, seed, overrides). Only --dry-run is built yet: running "
-      "the runs (local or Slurm) is not");
+      "Run a study (or a suite of scenarios): every run's scenario is checked first, then the "
+      "runs go in parallel worker processes (or to Slurm) into renders/<study>/ (results.csv, "
+      "results.json, runs/<id>/, plots/); the exit code is the worst run's");
   sweep
       ->add_option("files", options->files,
                    "a study file (YAML with scenarios:), or scenario files (a suite)")
@@ -28,34 +132,158 @@ CLI::App* AddSweepCommand(CLI::App* root, SweepOptions* options) {
                    "override a scenario value in every run, e.g. "
                    "--set haptics.stiffness_n_per_m=400 (repeatable)")
       ->allow_extra_args(false);
+  sweep->add_option("--jobs", options->jobs, "runs at a time (default: this machine's CPUs)")
+      ->check(CLI::Range(1, 4096));
+  sweep->add_option("--out", options->out_dir, "results folder (default renders/<study>)")
+      ->check(NotEmpty);
   sweep
-      ->add_flag("--dry-run", options->dry_run,
-                 "required (the launchers are not built yet): load, expand and check, print the "
-                 "runs, run and write nothing")
-      ->required();
+      ->add_option("--keep", options->keep,
+                   "what each run keeps in runs/<id>/: summaries (default: summary.json and "
+                   "scenario.resolved.yaml), logs (and log.csv), all (and its plots and video)")
+      ->check(CLI::IsMember({"summaries", "logs", "all"}));
+  sweep
+      ->add_option("--launcher", options->launcher,
+                   "local (default: worker processes on this machine) or slurm (a job array and "
+                   "a collect job)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, LauncherKind>{{"local", LauncherKind::kLocal},
+                                              {"slurm", LauncherKind::kSlurm}},
+          CLI::ignore_case));
+  sweep->add_flag("--dry-run", options->dry_run,
+                  "check and print the runs, run nothing (slurm: write the batch scripts and "
+                  "print the sbatch lines)");
+  sweep->add_flag("--resume", options->resume,
+                  "skip the runs whose outputs are complete (same resolved scenario, a result)");
+  sweep->add_option("--shard", options->shard,
+                    "I/N: only the I-th of N blocks of runs, recorded in runs/ (no results.csv; "
+                    "what a Slurm task runs)");
+  sweep->add_flag("--collect", options->collect,
+                  "run nothing: merge the runs' records into results.csv/json and the plots "
+                  "(what the Slurm collect job runs)");
+  sweep->add_flag("--quiet", options->quiet, "no progress line");
+  SlurmSpec& slurm = options->slurm;
+  slurm.runs_per_task = 0;  // 0: not given
+  sweep->add_option("--partition", slurm.partition, "slurm: partition (over the study's)");
+  sweep->add_option("--time", slurm.time, "slurm: time limit per task, e.g. 30 or 1:00:00")
+      ->check([](const std::string& t) { return SlurmTimeError(t); });
+  sweep->add_option("--mem", slurm.mem, "slurm: memory per task, e.g. 2G")
+      ->check([](const std::string& m) { return SlurmMemError(m); });
+  sweep->add_option("--cpus-per-task", slurm.cpus_per_task,
+                    "slurm: CPUs per task (its runs at a time)")
+      ->check(CLI::Range(1, 4096));
+  sweep->add_option("--max-parallel", slurm.max_parallel, "slurm: tasks running at once (%P)")
+      ->check(CLI::Range(1, 1000000));
+  sweep->add_option("--runs-per-task", slurm.runs_per_task, "slurm: runs per array task")
+      ->check(CLI::Range(1, 1000000));
+  sweep
+      ->add_option("--sbatch", slurm.extra_sbatch,
+                   "slurm: a further #SBATCH option, e.g. --sbatch=--qos=short (repeatable)")
+      ->allow_extra_args(false);
+  sweep->add_flag("--wait", options->wait,
+                  "slurm: block until the collect job has ended, exit as a local study would");
   return sweep;
 }
 
-int RunSweep(const SweepOptions& options, std::ostream& out, std::ostream& /*err*/) {
-  Study study;
-  const bool is_study = IsStudyFile(options.files.front());
-  if (is_study && options.files.size() > 1) {
-    throw StudyError(options.files.front() +
-                     ": a study file names its scenarios; give it alone, not with other files");
+int RunSweep(const SweepOptions& options, bool terminal, std::ostream& out, std::ostream& err) {
+  if (!options.shard.empty() && options.collect) {
+    throw StudyError("--shard and --collect: a shard runs runs, --collect runs none; give one");
   }
-  for (std::size_t i = 1; i < options.files.size(); ++i) {
-    if (IsStudyFile(options.files[i])) {
-      throw StudyError(options.files[i] + ": a study file must be given alone, not in a suite");
+  if (options.launcher == LauncherKind::kSlurm && (!options.shard.empty() || options.collect)) {
+    throw StudyError("--launcher slurm submits the study; --shard and --collect are its tasks'");
+  }
+  for (const std::string& extra : options.slurm.extra_sbatch) {
+    if (extra.rfind("-", 0) != 0 || extra.find('\n') != std::string::npos) {
+      throw StudyError("--sbatch " + extra + ": expected an sbatch option, e.g. --qos=short");
     }
   }
-  study = is_study ? LoadStudy(options.files.front()) : SuiteStudy(options.files);
-  for (const std::string& grid : options.grid) AddGridOption(grid, &study);
-  if (!options.seeds.empty()) SetSeedsOption(options.seeds, &study);
-  for (const std::string& set : options.set) AddSetOption(set, &study);
+  const Shard shard = options.shard.empty() ? Shard{} : ParseShard(options.shard);
+  const Study study = LoadSweepStudy(options);
   const std::vector<StudyRun> runs = ExpandStudy(study);
   const std::vector<CheckedRun> checked = CheckStudyRuns(study, runs);
-  PrintRunTable(study, runs, checked, out);
-  return kExitOk;
+  if (options.dry_run && options.launcher == LauncherKind::kLocal) {
+    PrintRunTable(study, runs, checked, out);
+    return kExitOk;
+  }
+  const std::string root = fs::absolute(options.out_dir.empty()
+                                            ? SourceTreeRoot() + "/renders/" + study.name
+                                            : options.out_dir)
+                               .lexically_normal()
+                               .string();
+  const KeepOutputs keep = ParseKeep(options.keep);
+  const StudyScenarios scenarios(study);
+
+  if (options.launcher == LauncherKind::kSlurm) {
+    SlurmSubmission submission;
+    submission.study_name = study.name;
+    submission.root = root;
+    submission.teleop = ThisProgram();
+    submission.study_args = StudyArgs(options);
+    submission.task_args = {"--keep", options.keep};
+    if (options.resume) submission.task_args.push_back("--resume");
+    submission.run_count = runs.size();
+    submission.spec = study.slurm;
+    submission.max_array_size = options.dry_run ? 1001 : QueryMaxArraySize();
+    CreateDirectories(root);
+    WriteFileAtomically(root + "/study.resolved.yaml", StudyResolvedYaml(study, runs, checked));
+    if (!options.dry_run && !options.resume) {
+      // the tasks must not find an earlier study's records and take them for theirs
+      for (const StudyRun& run : runs) ForgetRunOutcome(RunDir(root, run.id));
+    }
+    const int code = SubmitToSlurm(PlanSlurm(submission), options.dry_run, options.wait, out);
+    if (options.wait && code != kExitInterrupted) {
+      std::error_code error;
+      if (!fs::exists(root + "/results.csv", error)) {
+        err << "teleop sweep: the collect job wrote no " << root << "/results.csv (see "
+            << root << "/slurm/logs/)\n";
+        return kExitDeviceError;
+      }
+      out << study.name << ": results in " << root << "/results.csv\n";
+    }
+    return code;
+  }
+
+  if (options.collect) {
+    return WriteStudyResults(study, scenarios, runs, checked, root, options.quiet, out);
+  }
+
+  // the local launcher: the shard's runs (all, without --shard)
+  const auto [begin, end] = ShardRange(runs.size(), shard);
+  const std::vector<StudyRun> mine(runs.begin() + begin, runs.begin() + end);
+  const std::vector<CheckedRun> mine_checked(checked.begin() + begin, checked.begin() + end);
+  CreateDirectories(root);
+  WriteFileAtomically(root + "/study.resolved.yaml", StudyResolvedYaml(study, runs, checked));
+  LocalLaunchOptions launch;
+  launch.root = root;
+  launch.jobs = options.jobs > 0 ? options.jobs : DefaultJobs();
+  launch.resume = options.resume;
+  if (options.resume) launch.resolved_yaml = ResolvedYamls(study, scenarios, mine);
+  launch.label = study.name;
+  launch.progress = options.quiet ? nullptr : &out;
+  launch.terminal = terminal;
+  launch.interrupts = InterruptCount();
+  const LocalLaunchReport report =
+      LaunchLocally(mine, TeleopStudyRun(study, scenarios, keep, InterruptCount()), launch);
+  if (!options.quiet && report.skipped > 0) {
+    out << study.name << ": " << report.skipped << " complete runs kept (--resume)\n";
+  }
+  if (!options.shard.empty()) {
+    return report.interrupted ? kExitInterrupted : kExitOk;
+  }
+  if (report.interrupted) {
+    // the results so far: every run that has a record
+    std::vector<StudyRun> done;
+    std::vector<CheckedRun> done_checked;
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      if (!report.recorded[i]) continue;
+      done.push_back(mine[i]);
+      done_checked.push_back(mine_checked[i]);
+    }
+    WriteStudyResults(study, scenarios, done, done_checked, root, options.quiet, out);
+    err << "teleop sweep: interrupted; " << done.size() << " of " << runs.size()
+        << " runs recorded; `teleop sweep ... --resume` runs the rest\n";
+    return kExitInterrupted;
+  }
+  return WriteStudyResults(study, scenarios, mine, mine_checked, root, options.quiet, out);
 }
 
 }  // namespace teleop::app

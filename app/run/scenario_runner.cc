@@ -240,8 +240,8 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
 
   CreatedFolders folders;
   std::unique_ptr<CsvLogWriter> log;
-  if (options.write_outputs) {
-    folders.Create(result.out_dir);
+  if (options.write_outputs) folders.Create(result.out_dir);
+  if (options.write_outputs && options.write_log) {
     log = std::make_unique<CsvLogWriter>(result.out_dir + "/log.csv", columns);
   }
   std::unique_ptr<CsvLogWriter> trace;
@@ -271,7 +271,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
                                         scenario.ik.seiko.torque_limit_fraction, hz);
     sinks.push_back(seiko.get());
   }
-  const bool render = options.render || scenario.render.enabled;
+  const bool render = (options.render || scenario.render.enabled) && options.video;
   if (render && options.write_outputs) {
     video = std::make_unique<VideoSink>(session.world(), scenario.render, scenario.duration_s,
                                         result.out_dir + "/video.mp4");
@@ -342,14 +342,18 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
 
   if (trace) trace->Commit();
   if (options.write_outputs) {
-    log->Commit();
+    if (log) {
+      log->Commit();
+    } else {
+      Remove(result.out_dir + "/log.csv");
+    }
     WriteFileAtomically(result.out_dir + "/scenario.resolved.yaml", ResolvedYaml(scenario));
     WriteFileAtomically(result.out_dir + "/summary.json", SummaryJson(scenario, result));
     folders.Keep();
     // what an earlier run left that this one does not produce
     if (!video_written) Remove(result.out_dir + "/video.mp4");
     bool plotted = false;
-    if (options.plots && !abandoning()) {
+    if (log && options.plots && !abandoning()) {
       PlotSpec spec;
       spec.deadband_m = scenario.haptics.coupling.deadband_m;
       spec.max_force_n = scenario.haptics.coupling.max_force_n;

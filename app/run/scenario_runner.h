@@ -32,7 +32,10 @@ struct RunOptions {
   std::string out_dir;       ///< default: <source tree>/renders/<scenario name>
   bool write_outputs{true};  ///< false: figures only (variants, benchmarks)
   bool render{false};        ///< also write video.mp4 (as render.enabled does)
-  bool plots{true};          ///< draw plots/*.png from the log (gnuplot)
+  /// false: no video.mp4 even with render.enabled (a study keeping summaries or logs only)
+  bool video{true};
+  bool write_log{true};  ///< false: no log.csv, and so no plots (a study keeping summaries)
+  bool plots{true};      ///< draw plots/*.png from the log (gnuplot)
   /// udp://A.B.C.D:PORT: stream every telemetry_every-th tick's log row as a JSON datagram
   std::string telemetry_url;
   int telemetry_every{10};

@@ -87,6 +87,9 @@ struct Study {
   /// The results' columns: every figure of FigureCatalog() (app/run/figure_catalog.h) unless the
   /// study names some, in the catalog's order or the study's.
   std::vector<std::string> figures;
+  /// figures: not given: the results also hold every further figure of each run's summary (a
+  /// variant's)
+  bool all_figures{true};
   std::vector<Expectation> expect;  ///< judged on every run, besides the scenario's own
   std::vector<PlotSpec> plots;
   SlurmSpec slurm;

@@ -236,6 +236,19 @@ std::vector<CheckedRun> CheckStudyRuns(const Study& study, const std::vector<Stu
   for (const StudyRun& run : runs) {
     try {
       const Scenario scenario = scenarios.Load(run);
+      // a study runs many runs, several at a time: on one arm or one operator's stylus that is
+      // never what anyone means, so the devices stay with `teleop run`
+      if (scenario.robot.backend == RobotBackendKind::kHardware) {
+        throw ScenarioError(scenarios.Path(run) +
+                            ": robot.backend: hardware; a study runs in the simulation "
+                            "(run a hardware scenario with teleop run)");
+      }
+      if (scenario.master.source == MasterSource::kTouch ||
+          scenario.master.source == MasterSource::kUdp) {
+        throw ScenarioError(scenarios.Path(run) +
+                            ": master.source: a live device; a study runs synthetic or recorded "
+                            "stylus motion (run a live scenario with teleop run)");
+      }
       checker.Check(scenario, render);
       checked.push_back({scenario.name, scenario.seed});
     } catch (const ScenarioError& e) {

@@ -80,7 +80,9 @@ struct CheckedRun {
 
 /// Loads every run's scenario and checks it in full (LoadScenario's checks and
 /// CheckScenarioInputs, with the files each read once for all runs), before anything runs.
-/// Throws the first run's error, with " (run <id>)" after it. With `render`, as --render.
+/// Throws the first run's error, with " (run <id>)" after it; a run on the real arm
+/// (robot.backend hardware) or a live stylus (master.source touch or udp) is refused. With
+/// `render`, as --render.
 std::vector<CheckedRun> CheckStudyRuns(const Study& study, const std::vector<StudyRun>& runs,
                                        bool render = false);
 

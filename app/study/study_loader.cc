@@ -13,6 +13,7 @@
 #include "app/run/figure_catalog.h"
 #include "app/scenario/scenario_loader.h"
 #include "app/scenario/yaml_fields.h"
+#include "app/study/slurm_launcher.h"
 
 namespace teleop::app {
 namespace {
@@ -301,6 +302,7 @@ void ReadFigures(const YAML::Node& node, const std::string& file, Study* study) 
     }
     study->figures.push_back(figure);
   }
+  study->all_figures = false;
 }
 
 // expect: {figure: {min, max}} with dotted names or nested groups, as in a scenario
@@ -371,20 +373,13 @@ void ReadSlurm(const YAML::Node& node, const std::string& file, Study* study) {
   if (s.partition.find_first_of(" \t\n") != std::string::npos) {
     reader.Fail("partition", "expected a partition name (no spaces)");
   }
-  // sbatch(1), --time: "minutes", "minutes:seconds", "hours:minutes:seconds", "days-hours",
-  // "days-hours:minutes" and "days-hours:minutes:seconds"
-  static const std::regex kTime(
-      "[0-9]+|[0-9]+:[0-9]+|[0-9]+:[0-9]+:[0-9]+|[0-9]+-[0-9]+|[0-9]+-[0-9]+:[0-9]+|"
-      "[0-9]+-[0-9]+:[0-9]+:[0-9]+");
-  if (reader.Has("time") && !std::regex_match(s.time, kTime)) {
-    reader.Fail("time",
-                "expected a Slurm time limit (MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or "
-                "D-HH:MM:SS), got '" +
-                    s.time + "'");
+  if (reader.Has("time")) {
+    if (const std::string error = SlurmTimeError(s.time); !error.empty()) {
+      reader.Fail("time", error);
+    }
   }
-  // sbatch(1), --mem: "size[units]", units K, M, G or T (default megabytes)
-  if (reader.Has("mem") && !std::regex_match(s.mem, std::regex("[0-9]+[KMGT]?"))) {
-    reader.Fail("mem", "expected a memory size such as 2G or 500M, got '" + s.mem + "'");
+  if (reader.Has("mem")) {
+    if (const std::string error = SlurmMemError(s.mem); !error.empty()) reader.Fail("mem", error);
   }
   if (const YAML::Node extra = node["extra_sbatch"]) {
     if (!extra.IsSequence()) Fail(file, extra, "slurm.extra_sbatch", "expected a list of strings");
