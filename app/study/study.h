@@ -50,12 +50,20 @@ struct RandomSpec {
   std::vector<RandomAxis> axes;
 };
 
-/// plot: a figure against one varied key (a line per value of the others) or, with y, a heatmap
-/// against two. Drawn by the launcher (not built yet).
-struct PlotSpec {
+/// plot: one entry, drawn into the results' plots/ by WriteStudyPlots (app/study/study_plots.h,
+/// which says how each kind is drawn):
+/// - a line plot: `figure` against the varied key `x`, a line per combination of the other
+///   varied keys' values;
+/// - a figure against a figure: `x` one of the study's figures, a line per value of the varied
+///   key `by` (default: the last varied key), the points in run order;
+/// - a heatmap: `y` set, `figure` over the varied keys x × y, a panel per combination of the other
+///   varied keys' values.
+/// The loader checks the entry's shape; ExpandStudy that x, y and by vary (or x is a figure).
+struct StudyPlot {
   std::string figure;  ///< a figure of the study (figures)
-  std::string x;       ///< a varied key (or "seed", "scenario")
-  std::string y;       ///< "" for a line plot
+  std::string x;       ///< a varied key (or "seed", "scenario"), or a figure of the study
+  std::string y;       ///< a varied key for a heatmap; "" for a line plot
+  std::string by;      ///< with x a figure: the varied key with a line per value ("" = the last)
   std::string prefix;  ///< where the entry was written
 };
 
@@ -88,7 +96,7 @@ struct Study {
   /// study names some, in the catalog's order or the study's.
   std::vector<std::string> figures;
   std::vector<Expectation> expect;  ///< judged on every run, besides the scenario's own
-  std::vector<PlotSpec> plots;
+  std::vector<StudyPlot> plots;
   SlurmSpec slurm;
 };
 

@@ -7,6 +7,7 @@
 #include <random>
 #include <set>
 
+#include "app/run/figure_catalog.h"
 #include "app/run/scenario_inputs_check.h"
 #include "app/study/study_loader.h"
 
@@ -143,6 +144,39 @@ void AddVaried(const std::vector<Element>& elements, std::vector<std::string>* k
   }
 }
 
+// every plot's x is a varied key or one of the study's figures, its y and by varied keys
+void CheckPlots(const Study& study, const std::vector<std::string>& varied) {
+  const auto varies = [&varied](const std::string& key) {
+    return std::find(varied.begin(), varied.end(), key) != varied.end();
+  };
+  std::string list;
+  for (const std::string& k : varied) list += (list.empty() ? "" : ", ") + k;
+  if (list.empty()) list = "none";
+  const std::vector<std::string>& figures = study.figures.empty() ? FigureCatalog() : study.figures;
+  for (const StudyPlot& plot : study.plots) {
+    const std::string at = plot.prefix + "plot: ";
+    const bool x_figure =
+        !varies(plot.x) && std::find(figures.begin(), figures.end(), plot.x) != figures.end();
+    if (!varies(plot.x) && !x_figure) {
+      throw StudyError(at + plot.x + " does not vary in this study and is not one of its figures" +
+                       " (varied: " + list + ")");
+    }
+    if (!plot.y.empty() && !varies(plot.y)) {
+      throw StudyError(at + plot.y + " does not vary in this study (varied: " + list + ")");
+    }
+    if (!plot.y.empty() && x_figure) {
+      throw StudyError(at + "a heatmap's x must be a varied key, not the figure " + plot.x);
+    }
+    if (!plot.by.empty() && !x_figure) {
+      throw StudyError(at + "by: is for x a figure (against the varied key " + plot.x +
+                       " there is a line per value of the other varied keys already)");
+    }
+    if (!plot.by.empty() && !varies(plot.by)) {
+      throw StudyError(at + plot.by + " does not vary in this study (varied: " + list + ")");
+    }
+  }
+}
+
 std::string Padded(std::size_t index, std::size_t width) {
   std::string id = std::to_string(index);
   return std::string(width > id.size() ? width - id.size() : 0, '0') + id;
@@ -171,15 +205,7 @@ std::vector<std::string> VariedKeys(const Study& study) {
 std::vector<StudyRun> ExpandStudy(const Study& study) {
   CheckKeysOnce(study);
   const std::vector<std::string> varied = VariedKeys(study);
-  for (const PlotSpec& plot : study.plots) {
-    for (const std::string* key : {&plot.x, &plot.y}) {
-      if (key->empty() || std::find(varied.begin(), varied.end(), *key) != varied.end()) continue;
-      std::string list;
-      for (const std::string& k : varied) list += (list.empty() ? "" : ", ") + k;
-      throw StudyError(plot.prefix + "plot: " + *key + " does not vary in this study (varied: " +
-                       (list.empty() ? "none" : list) + ")");
-    }
-  }
+  CheckPlots(study, varied);
   const Factors f = BuildFactors(study);
   const double total = static_cast<double>(study.scenarios.size()) *
                        static_cast<double>(f.grid.size()) * static_cast<double>(f.list.size()) *

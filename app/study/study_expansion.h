@@ -49,8 +49,9 @@ struct StudyRun {
 std::vector<std::string> Assignments(const StudyRun& run);
 
 /// Expands `study` into its runs (pure: reads no file). Throws StudyError, naming the source of the
-/// second: a key set by two sources, or twice in a product; and a plot whose x or y does not
-/// vary (VariedKeys).
+/// second: a key set by two sources, or twice in a product; and a plot whose x is neither a varied
+/// key (VariedKeys) nor one of the study's figures, whose y or by does not vary, a heatmap against
+/// a figure, or a `by` with x a varied key.
 std::vector<StudyRun> ExpandStudy(const Study& study);
 
 /// The keys that take two or more values over the runs: the varied scenario keys in override

@@ -334,16 +334,17 @@ void ReadExpect(const YAML::Node& node, const std::string& file, const std::stri
 
 void ReadPlots(const YAML::Node& node, const std::string& file, Study* study) {
   if (!node.IsSequence() || node.size() == 0) {
-    Fail(file, node, "plot", "expected a non-empty list of {figure, x, y}");
+    Fail(file, node, "plot", "expected a non-empty list of {figure, x, y, by}");
   }
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string name = "plot[" + std::to_string(i) + "]";
     YamlReader reader(node[i], file, name);
-    PlotSpec plot;
+    StudyPlot plot;
     plot.prefix = At(file, node[i]);
     reader.String("figure", &plot.figure);
     reader.String("x", &plot.x);
     reader.String("y", &plot.y);
+    reader.String("by", &plot.by);
     reader.RejectUnknownKeys();
     if (!reader.Has("figure")) Fail(file, node[i], name + ".figure", "expected a summary figure");
     if (!reader.Has("x")) Fail(file, node[i], name + ".x", "expected a varied key");
@@ -351,7 +352,13 @@ void ReadPlots(const YAML::Node& node, const std::string& file, Study* study) {
       reader.Fail("figure", "unknown summary figure '" + plot.figure +
                                 "' (expected one of: " + CatalogList() + ")");
     }
+    if (reader.Has("y") && plot.y.empty()) reader.Fail("y", "expected a varied key");
+    if (reader.Has("by") && plot.by.empty()) reader.Fail("by", "expected a varied key");
     if (plot.x == plot.y) reader.Fail("y", "expected a key other than x");
+    if (!plot.y.empty() && !plot.by.empty()) {
+      reader.Fail("by", "a heatmap (y) has no lines; expected either y or by");
+    }
+    if (!plot.by.empty() && plot.by == plot.x) reader.Fail("by", "expected a key other than x");
     study->plots.push_back(plot);
   }
 }
@@ -497,11 +504,15 @@ Study LoadStudy(const std::string& path) {
   if (study.scenarios.empty()) {
     throw StudyError(path + ": scenarios: expected the scenario files the study varies");
   }
-  for (const PlotSpec& plot : study.plots) {
-    if (!study.figures.empty() &&
-        std::find(study.figures.begin(), study.figures.end(), plot.figure) == study.figures.end()) {
-      throw StudyError(plot.prefix + "plot: " + plot.figure +
-                       " is not among the study's figures (add it to figures:)");
+  // a plot's figures (figure, and x when it names a figure) must be among the results' columns
+  for (const StudyPlot& plot : study.plots) {
+    for (const std::string* figure : {&plot.figure, &plot.x}) {
+      if (figure == &plot.x && !InCatalog(plot.x)) continue;  // x names a varied key
+      if (!study.figures.empty() &&
+          std::find(study.figures.begin(), study.figures.end(), *figure) == study.figures.end()) {
+        throw StudyError(plot.prefix + "plot: " + *figure +
+                         " is not among the study's figures (add it to figures:)");
+      }
     }
   }
   if (study.figures.empty()) study.figures = FigureCatalog();

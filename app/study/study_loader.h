@@ -21,7 +21,9 @@
 ///   seeds: 3                    # seeds 0, 1, 2 (or a list: [4, 8]); sets the scenario's seed
 ///   figures: [feedback.max_force_n]   # the results' columns (default: every figure)
 ///   expect: {feedback.max_force_n: {max: 3.3}}  # judged on every run, as in a scenario
-///   plot:                       # a figure against one varied key, or a heatmap against two
+///   plot:                       # drawn as app/study/study_plots.h says:
+///     - {figure: feedback.max_force_n, x: faults.latency_s}   # a line per other key's values
+///     - {figure: filter.filtered_jitter_m, x: filter.lag_s, by: filter.beta}  # figure vs figure
 ///     - {figure: feedback.max_force_n, x: faults.latency_s, y: haptics.stiffness_n_per_m}
 ///   slurm: {partition: short, time: "00:10:00", cpus_per_task: 1, mem: 2G, max_parallel: 50,
 ///           runs_per_task: 10, extra_sbatch: ["--qos=short"]}

@@ -100,6 +100,9 @@ slurm: {partition: short, time: "1-00:30:00", cpus_per_task: 2, mem: 2G, max_par
   ASSERT_EQ(s.plots.size(), 2u);
   EXPECT_EQ(s.plots[0].y, "");
   EXPECT_EQ(s.plots[1].y, "haptics.stiffness_n_per_m");
+  EXPECT_EQ(s.plots[1].by, "");
+  EXPECT_EQ(s.plots[1].prefix, path + ":23:5: ");
+
   EXPECT_EQ(s.slurm.partition, "short");
   EXPECT_EQ(s.slurm.time, "1-00:30:00");
   EXPECT_EQ(s.slurm.cpus_per_task, 2);
@@ -107,6 +110,17 @@ slurm: {partition: short, time: "1-00:30:00", cpus_per_task: 2, mem: 2G, max_par
   EXPECT_EQ(s.slurm.max_parallel, 50);
   EXPECT_EQ(s.slurm.runs_per_task, 10);
   EXPECT_EQ(s.slurm.extra_sbatch, (std::vector<std::string>{"--qos=short", "--account=lab"}));
+}
+
+TEST(StudyLoader, APlotAgainstAFigureHasALinePerValueOfBy) {
+  const Study s = LoadStudy(WriteStudy(
+      "figures: [filter.filtered_jitter_m, filter.lag_s]\n"
+      "plot: [{figure: filter.filtered_jitter_m, x: filter.lag_s, by: filter.beta}]\n"));
+  ASSERT_EQ(s.plots.size(), 1u);
+  EXPECT_EQ(s.plots[0].figure, "filter.filtered_jitter_m");
+  EXPECT_EQ(s.plots[0].x, "filter.lag_s");
+  EXPECT_EQ(s.plots[0].y, "");
+  EXPECT_EQ(s.plots[0].by, "filter.beta");
 }
 
 TEST(StudyLoader, DefaultsAreTheFileNameEveryFigureAndOneRelativeScenario) {
@@ -169,6 +183,18 @@ TEST(StudyLoader, BadInputNamesFileLineAndKey) {
   EXPECT_EQ(ErrorOf("figures: [contact.ticks]\nplot: [{figure: feedback.max_force_n, x: a}]\n"),
             "study.yaml:3:8: plot: feedback.max_force_n is not among the study's figures (add it "
             "to figures:)");
+  EXPECT_EQ(ErrorOf("plot: [{figure: feedback.max_force_n, x: a, z: b}]\n").substr(0, 42),
+            "study.yaml:2:45: plot[0].z: unknown key (e");
+  EXPECT_EQ(ErrorOf("plot: [{figure: feedback.max_force_n, x: a, y: b, by: c}]\n"),
+            "study.yaml:2:55: plot[0].by: a heatmap (y) has no lines; expected either y or by");
+  EXPECT_EQ(ErrorOf("plot: [{figure: feedback.max_force_n, x: a, by: a}]\n"),
+            "study.yaml:2:49: plot[0].by: expected a key other than x");
+  EXPECT_EQ(ErrorOf("plot: [{figure: feedback.max_force_n, x: a, by: ''}]\n"),
+            "study.yaml:2:49: plot[0].by: expected a varied key");
+  // x naming a figure: it must be among the results' columns too
+  EXPECT_EQ(ErrorOf("figures: [contact.ticks]\nplot: [{figure: contact.ticks, x: filter.lag_s}]\n"),
+            "study.yaml:3:8: plot: filter.lag_s is not among the study's figures (add it to "
+            "figures:)");
   EXPECT_EQ(ErrorOf("slurm: {time: 10min}\n"),
             "study.yaml:2:15: slurm.time: expected a Slurm time limit (MM, MM:SS, HH:MM:SS, "
             "D-HH, D-HH:MM or D-HH:MM:SS), got '10min'");
