@@ -47,6 +47,7 @@ add_library(teleop_app STATIC
   report/csv_log_writer.cc
   report/json_writer.cc
   report/junit_writer.cc
+  report/gnuplot.cc
   report/plots.cc
   report/udp_telemetry.cc
   run/interaction_metrics.cc

@@ -1,30 +1,20 @@
 #include "app/report/plots.h"
 
-#include <fcntl.h>
-#include <poll.h>
-#include <spawn.h>
-#include <sys/socket.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cerrno>
-#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
-#include <filesystem>
 #include <fstream>
 #include <future>
 #include <stdexcept>
 
 #include "app/report/atomic_file.h"
+#include "app/report/gnuplot.h"
 
 namespace teleop::app {
 namespace {
 
-constexpr const char* kGnuplot = "gnuplot";
-constexpr const char* kPartialSuffix = ".partial";
 constexpr int kMinSizePx = 64;
 constexpr int kMaxSizePx = 8192;
 
@@ -36,23 +26,10 @@ struct PlotJob {
   std::string commands;
 };
 
-std::string Number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.17g", value);
-  return text;
-}
-
 std::string Short(double value) {
   char text[32];
   std::snprintf(text, sizeof(text), "%.3g", value);
   return text;
-}
-
-// a gnuplot single-quoted string: nothing is interpreted but '' for a quote
-std::string Quoted(const std::string& text) {
-  std::string quoted = "'";
-  for (const char c : text) quoted += c == '\'' ? std::string("''") : std::string(1, c);
-  return quoted + "'";
 }
 
 std::string Trim(const std::string& s) {
@@ -202,7 +179,7 @@ PlotJob TrackingErrorPlot(const LogColumns& log, const PlotSpec& spec) {
   c += "plot " + ContactShading(4);
   c += "  $d using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title '|target - ee|', \\\n";
   c += "  $d using 1:3 with lines lw 1.5 lc rgb '#2ca02c' title '|expected - ee|', \\\n";
-  c += "  " + Number(spec.deadband_m) + " with lines dt 2 lw 2 lc rgb '#d62728' title 'deadband " +
+  c += "  " + GnuplotNumber(spec.deadband_m) + " with lines dt 2 lw 2 lc rgb '#d62728' title 'deadband " +
        Short(spec.deadband_m) + " m'\n";
   return job;
 }
@@ -223,7 +200,7 @@ PlotJob ForcePlot(const LogColumns& log, const PlotSpec& spec) {
   c += "plot " + ContactShading(5);
   c += "  $d using 1:4 with lines dt 2 lw 1.5 lc rgb '#9467bd' title '|feedback_raw|', \\\n";
   c += "  $d using 1:3 with lines lw 1.5 lc rgb '#1f77b4' title '|feedback|', \\\n";
-  c += "  " + Number(spec.max_force_n) +
+  c += "  " + GnuplotNumber(spec.max_force_n) +
        " with lines dt 2 lw 2 lc rgb '#d62728' title 'saturation " + Short(spec.max_force_n) +
        " N'\n";
   c += "unset multiplot\n";
@@ -243,14 +220,14 @@ PlotJob JointsPlot(const LogColumns& log, const std::vector<std::string>& joints
   c += "set key at screen 0.5,0.935 center center horizontal maxcols 3 width -3\n";
   for (int i = 0; i < kNumArmJoints; ++i) {
     const std::string& joint = joints[static_cast<std::size_t>(i)];
-    c += "set ylabel " + Quoted(joint + " [rad]") + "\n";
+    c += "set ylabel " + GnuplotQuoted(joint + " [rad]") + "\n";
     c += "plot $d using 1:" + std::to_string(2 + i) +
          " with lines lw 1.5 lc rgb '#1f77b4' title 'q (measured)', \\\n";
     c += "  $d using 1:" + std::to_string(2 + kNumArmJoints + i) +
          " with lines dt 2 lw 1.5 lc rgb '#ff7f0e' title 'q_cmd', \\\n";
-    c += "  " + Number(spec.lower_rad[i]) +
+    c += "  " + GnuplotNumber(spec.lower_rad[i]) +
          " with lines lw 1.5 lc rgb '#d62728' title 'limits', \\\n";
-    c += "  " + Number(spec.upper_rad[i]) + " with lines lw 1.5 lc rgb '#d62728' notitle\n";
+    c += "  " + GnuplotNumber(spec.upper_rad[i]) + " with lines lw 1.5 lc rgb '#d62728' notitle\n";
     if (i == 0) c += "unset key\n";
   }
   c += "unset multiplot\n";
@@ -260,15 +237,13 @@ PlotJob JointsPlot(const LogColumns& log, const std::vector<std::string>& joints
 std::string Script(const std::string& log_csv_path, const std::string& partial_path,
                    const PlotJob& job, const PlotSpec& spec) {
   std::string s;
-  s += "set encoding utf8\n";
-  s += "set terminal pngcairo noenhanced size " + std::to_string(spec.width_px) + "," +
-       std::to_string(spec.height_px) + " font 'Sans,10'\n";
+  s += GnuplotPngTerminal(spec.width_px, spec.height_px);
   // one pass over log.csv into the datablock $d, then every panel plots from memory
   s += "set datafile separator comma\nset datafile columnheaders\n";
-  s += "set table $d\nplot " + Quoted(log_csv_path) + " using " + job.table_using +
+  s += "set table $d\nplot " + GnuplotQuoted(log_csv_path) + " using " + job.table_using +
        " with table\nunset table\n";
   s += "set datafile separator whitespace\nset datafile nocolumnheaders\n";
-  s += "set output " + Quoted(partial_path) + "\n";
+  s += "set output " + GnuplotQuoted(partial_path) + "\n";
   s += "set grid\nset autoscale xfix\nset xlabel 't [s]'\n";
   s += "set key outside right top\nset lmargin 12\nset rmargin 24\n";
   s += "set y2range [0:1]\nunset y2tics\n";
@@ -276,123 +251,6 @@ std::string Script(const std::string& log_csv_path, const std::string& partial_p
   s += "unset output\n";
   return s;
 }
-
-// gnuplot's messages, each once, without its echo of the failing command, the caret under it
-// and the "line 0: " that every line read from stdin gets (echoes start "gnuplot>", "multiplot>")
-std::string GnuplotMessage(const std::string& output) {
-  constexpr const char* kStdinLine = "line 0: ";
-  std::string message, previous;
-  std::size_t start = 0;
-  while (start < output.size()) {
-    std::size_t end = output.find('\n', start);
-    if (end == std::string::npos) end = output.size();
-    std::string line = Trim(output.substr(start, end - start));
-    start = end + 1;
-    if (line.rfind(kStdinLine, 0) == 0) line.erase(0, std::strlen(kStdinLine));
-    if (line.empty() || line == previous || line.rfind("gnuplot>", 0) == 0 ||
-        line.rfind("multiplot>", 0) == 0 || line.find_first_not_of("^ ") == std::string::npos) {
-      continue;
-    }
-    message += (message.empty() ? "" : "; ") + line;
-    previous = line;
-  }
-  return message.empty() ? "no message" : message;
-}
-
-// Runs gnuplot with `script` on stdin; throws OutputError naming `file` unless it exits with 0.
-// stdin, stdout and stderr are one socket: writing with MSG_NOSIGNAL cannot raise SIGPIPE if
-// gnuplot dies early, and polling the one descriptor cannot deadlock on a full pipe.
-void RunGnuplot(const std::string& script, const std::string& file,
-                const std::function<bool()>& cancelled) {
-  int fds[2];
-  if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0) {
-    throw OutputError(file + ": cannot run gnuplot (socketpair: " + std::strerror(errno) + ")");
-  }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  for (int target = 0; target <= 2; ++target) {
-    posix_spawn_file_actions_adddup2(&actions, fds[1], target);
-  }
-  char arg0[] = "gnuplot";
-  char* argv[] = {arg0, nullptr};
-  pid_t pid = 0;
-  const int spawn_error = posix_spawnp(&pid, kGnuplot, &actions, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
-  const int fd = fds[0];
-  if (spawn_error != 0) {
-    close(fd);
-    throw OutputError(file + ": cannot run gnuplot (" + std::strerror(spawn_error) +
-                      "); expected gnuplot on PATH (Debian package gnuplot-nox, scripts/setup.sh)");
-  }
-
-  fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
-  std::size_t sent = 0;
-  std::string output;
-  for (;;) {
-    pollfd p{fd, static_cast<short>(POLLIN | (sent < script.size() ? POLLOUT : 0)), 0};
-    const int ready = poll(&p, 1, cancelled ? 20 : -1);
-    if (ready < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    if (cancelled && cancelled()) {
-      kill(pid, SIGKILL);
-      close(fd);
-      int status = 0;
-      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-      }
-      throw PlotsCancelled(file + ": cancelled");
-    }
-    if (ready == 0) continue;
-    if (sent < script.size() && (p.revents & (POLLOUT | POLLERR | POLLHUP))) {
-      const ssize_t n = send(fd, script.data() + sent, script.size() - sent, MSG_NOSIGNAL);
-      if (n > 0) sent += static_cast<std::size_t>(n);
-      // gnuplot is gone (EPIPE): stop writing, its exit status tells the rest
-      if (n < 0 && errno != EAGAIN && errno != EINTR) sent = script.size();
-      if (sent == script.size()) shutdown(fd, SHUT_WR);
-    }
-    if (p.revents & (POLLIN | POLLERR | POLLHUP)) {
-      char buffer[4096];
-      const ssize_t n = read(fd, buffer, sizeof(buffer));
-      if (n > 0) {
-        output.append(buffer, static_cast<std::size_t>(n));
-      } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {
-        break;
-      }
-    }
-  }
-  close(fd);
-
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw OutputError(file + ": gnuplot lost (" + std::strerror(errno) + ")");
-  }
-  if (WIFSIGNALED(status)) {
-    throw OutputError(file + ": gnuplot killed by signal " + std::to_string(WTERMSIG(status)) +
-                      ": " + GnuplotMessage(output));
-  }
-  if (WEXITSTATUS(status) != 0) {
-    throw OutputError(file + ": gnuplot failed (exit status " +
-                      std::to_string(WEXITSTATUS(status)) + "): " + GnuplotMessage(output));
-  }
-}
-
-// removes every "<plot>.partial" still registered when it goes out of scope
-class PartialFiles {
- public:
-  PartialFiles() = default;
-  PartialFiles(const PartialFiles&) = delete;
-  PartialFiles& operator=(const PartialFiles&) = delete;
-  ~PartialFiles() {
-    for (const std::string& path : paths_) std::remove(path.c_str());
-  }
-  void Add(const std::string& path) { paths_.push_back(path); }
-  void Release() { paths_.clear(); }
-
- private:
-  std::vector<std::string> paths_;
-};
 
 bool InRange(double value, double lo, double hi) { return value >= lo && value <= hi; }
 
@@ -455,18 +313,9 @@ void WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
     }
   }
   if (failure) std::rethrow_exception(failure);
-  for (const PlotJob& job : jobs) {
-    const std::string path = plots_dir + "/" + job.file;
-    if (!std::filesystem::exists(path + kPartialSuffix)) {
-      throw OutputError(path + ": gnuplot wrote nothing");
-    }
-  }
-  for (const PlotJob& job : jobs) {
-    const std::string path = plots_dir + "/" + job.file;
-    if (std::rename((path + kPartialSuffix).c_str(), path.c_str()) != 0) {
-      throw OutputError(path + ": cannot rename into place (" + std::strerror(errno) + ")");
-    }
-  }
+  std::vector<std::string> paths;
+  for (const PlotJob& job : jobs) paths.push_back(plots_dir + "/" + job.file);
+  RenamePartialsIntoPlace(paths);
   partials.Release();
 }
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "app/report/atomic_file.h"
+#include "app/report/gnuplot.h"  // PlotsCancelled
 #include "core/types.h"
 
 namespace teleop::app {
@@ -50,11 +51,5 @@ std::vector<std::string> PlotFileNames();
 /// draws: once it returns true, gnuplot is stopped and PlotsCancelled thrown, leaving no new plot.
 void WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
                 const PlotSpec& spec, const std::function<bool()>& cancelled = {});
-
-/// WritePlots stopped by its `cancelled` callback.
-class PlotsCancelled : public OutputError {
- public:
-  using OutputError::OutputError;
-};
 
 }  // namespace teleop::app

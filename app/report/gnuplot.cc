@@ -1,0 +1,164 @@
+#include "app/report/gnuplot.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+namespace teleop::app {
+namespace {
+
+constexpr const char* kGnuplot = "gnuplot";
+
+std::string Trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return {};
+  return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
+}
+
+// gnuplot's messages, each once, without its echo of the failing command, the caret under it
+// and the "line 0: " that every line read from stdin gets (echoes start "gnuplot>", "multiplot>")
+std::string GnuplotMessage(const std::string& output) {
+  constexpr const char* kStdinLine = "line 0: ";
+  std::string message, previous;
+  std::size_t start = 0;
+  while (start < output.size()) {
+    std::size_t end = output.find('\n', start);
+    if (end == std::string::npos) end = output.size();
+    std::string line = Trim(output.substr(start, end - start));
+    start = end + 1;
+    if (line.rfind(kStdinLine, 0) == 0) line.erase(0, std::strlen(kStdinLine));
+    if (line.empty() || line == previous || line.rfind("gnuplot>", 0) == 0 ||
+        line.rfind("multiplot>", 0) == 0 || line.find_first_not_of("^ ") == std::string::npos) {
+      continue;
+    }
+    message += (message.empty() ? "" : "; ") + line;
+    previous = line;
+  }
+  return message.empty() ? "no message" : message;
+}
+
+}  // namespace
+
+std::string GnuplotQuoted(const std::string& text) {
+  std::string quoted = "'";
+  for (const char c : text) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::string GnuplotNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.17g", value);
+  return text;
+}
+
+std::string GnuplotPngTerminal(int width_px, int height_px) {
+  return "set encoding utf8\nset terminal pngcairo noenhanced size " + std::to_string(width_px) +
+         "," + std::to_string(height_px) + " font 'Sans,10'\n";
+}
+
+// Runs gnuplot with `script` on stdin; throws OutputError naming `file` unless it exits with 0.
+// stdin, stdout and stderr are one socket: writing with MSG_NOSIGNAL cannot raise SIGPIPE if
+// gnuplot dies early, and polling the one descriptor cannot deadlock on a full pipe.
+void RunGnuplot(const std::string& script, const std::string& file,
+                const std::function<bool()>& cancelled) {
+  int fds[2];
+  if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0) {
+    throw OutputError(file + ": cannot run gnuplot (socketpair: " + std::strerror(errno) + ")");
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  for (int target = 0; target <= 2; ++target) {
+    posix_spawn_file_actions_adddup2(&actions, fds[1], target);
+  }
+  char arg0[] = "gnuplot";
+  char* argv[] = {arg0, nullptr};
+  pid_t pid = 0;
+  const int spawn_error = posix_spawnp(&pid, kGnuplot, &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[1]);
+  const int fd = fds[0];
+  if (spawn_error != 0) {
+    close(fd);
+    throw OutputError(file + ": cannot run gnuplot (" + std::strerror(spawn_error) +
+                      "); expected gnuplot on PATH (Debian package gnuplot-nox, scripts/setup.sh)");
+  }
+
+  fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
+  std::size_t sent = 0;
+  std::string output;
+  for (;;) {
+    pollfd p{fd, static_cast<short>(POLLIN | (sent < script.size() ? POLLOUT : 0)), 0};
+    const int ready = poll(&p, 1, cancelled ? 20 : -1);
+    if (ready < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    if (cancelled && cancelled()) {
+      kill(pid, SIGKILL);
+      close(fd);
+      int status = 0;
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      throw PlotsCancelled(file + ": cancelled");
+    }
+    if (ready == 0) continue;
+    if (sent < script.size() && (p.revents & (POLLOUT | POLLERR | POLLHUP))) {
+      const ssize_t n = send(fd, script.data() + sent, script.size() - sent, MSG_NOSIGNAL);
+      if (n > 0) sent += static_cast<std::size_t>(n);
+      // gnuplot is gone (EPIPE): stop writing, its exit status tells the rest
+      if (n < 0 && errno != EAGAIN && errno != EINTR) sent = script.size();
+      if (sent == script.size()) shutdown(fd, SHUT_WR);
+    }
+    if (p.revents & (POLLIN | POLLERR | POLLHUP)) {
+      char buffer[4096];
+      const ssize_t n = read(fd, buffer, sizeof(buffer));
+      if (n > 0) {
+        output.append(buffer, static_cast<std::size_t>(n));
+      } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {
+        break;
+      }
+    }
+  }
+  close(fd);
+
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw OutputError(file + ": gnuplot lost (" + std::strerror(errno) + ")");
+  }
+  if (WIFSIGNALED(status)) {
+    throw OutputError(file + ": gnuplot killed by signal " + std::to_string(WTERMSIG(status)) +
+                      ": " + GnuplotMessage(output));
+  }
+  if (WEXITSTATUS(status) != 0) {
+    throw OutputError(file + ": gnuplot failed (exit status " +
+                      std::to_string(WEXITSTATUS(status)) + "): " + GnuplotMessage(output));
+  }
+}
+
+void RenamePartialsIntoPlace(const std::vector<std::string>& paths) {
+  for (const std::string& path : paths) {
+    if (!std::filesystem::exists(path + kPartialSuffix)) {
+      throw OutputError(path + ": gnuplot wrote nothing");
+    }
+  }
+  for (const std::string& path : paths) {
+    if (std::rename((path + kPartialSuffix).c_str(), path.c_str()) != 0) {
+      throw OutputError(path + ": cannot rename into place (" + std::strerror(errno) + ")");
+    }
+  }
+}
+
+PartialFiles::~PartialFiles() {
+  for (const std::string& path : paths_) std::remove(path.c_str());
+}
+
+}  // namespace teleop::app
