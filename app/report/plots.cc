@@ -179,8 +179,8 @@ PlotJob TrackingErrorPlot(const LogColumns& log, const PlotSpec& spec) {
   c += "plot " + ContactShading(4);
   c += "  $d using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title '|target - ee|', \\\n";
   c += "  $d using 1:3 with lines lw 1.5 lc rgb '#2ca02c' title '|expected - ee|', \\\n";
-  c += "  " + GnuplotNumber(spec.deadband_m) + " with lines dt 2 lw 2 lc rgb '#d62728' title 'deadband " +
-       Short(spec.deadband_m) + " m'\n";
+  c += "  " + GnuplotNumber(spec.deadband_m) +
+       " with lines dt 2 lw 2 lc rgb '#d62728' title 'deadband " + Short(spec.deadband_m) + " m'\n";
   return job;
 }
 
@@ -275,8 +275,8 @@ std::vector<std::string> PlotFileNames() {
   return {"tracking.png", "tracking_error.png", "force.png", "joints.png"};
 }
 
-void WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
-                const PlotSpec& spec, const std::function<bool()>& cancelled) {
+void WritePlots(const std::string& log_csv_path, const std::string& plots_dir, const PlotSpec& spec,
+                const std::function<bool()>& cancelled) {
   if (const std::string error = spec.Validate(); !error.empty()) {
     throw std::invalid_argument("PlotSpec: " + error);
   }
@@ -299,10 +299,10 @@ void WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
   for (const PlotJob& job : jobs) {
     const std::string path = plots_dir + "/" + job.file;
     partials.Add(path + kPartialSuffix);
-    running.push_back(std::async(std::launch::async, [&log_csv_path, &spec, &job, path,
-                                                      &cancelled] {
-      RunGnuplot(Script(log_csv_path, path + kPartialSuffix, job, spec), path, cancelled);
-    }));
+    running.push_back(
+        std::async(std::launch::async, [&log_csv_path, &spec, &job, path, &cancelled] {
+          RunGnuplot(Script(log_csv_path, path + kPartialSuffix, job, spec), path, cancelled);
+        }));
   }
   std::exception_ptr failure;
   for (std::future<void>& plot : running) {

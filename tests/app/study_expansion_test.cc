@@ -142,26 +142,23 @@ TEST(StudyExpansion, AKeyHasOneSourceAndAPlottedKeyMustVary) {
             "faults.latency_s)");
   // x a figure (not a varied key): a line per value of by
   const std::string two_keys = "grid: {filter.beta: [0, 0.01], filter.min_cutoff_hz: [1, 2]}\n";
-  EXPECT_EQ(error(LoadBody(two_keys +
-                           "plot: [{figure: filter.filtered_jitter_m, x: filter.lag_s,"
-                           " by: filter.beta}]\n")),
+  EXPECT_EQ(error(LoadBody(two_keys + "plot: [{figure: filter.filtered_jitter_m, x: filter.lag_s,"
+                                      " by: filter.beta}]\n")),
             "no error");
-  EXPECT_EQ(error(LoadBody(two_keys + "plot: [{figure: filter.filtered_jitter_m, x: filter.lag}]\n")),
-            "study.yaml:3:8: plot: filter.lag does not vary in this study and is not one of its "
-            "figures (varied: filter.beta, filter.min_cutoff_hz)");
-  EXPECT_EQ(error(LoadBody(two_keys +
-                           "plot: [{figure: filter.filtered_jitter_m, x: filter.lag_s,"
-                           " y: filter.beta}]\n")),
+  EXPECT_EQ(
+      error(LoadBody(two_keys + "plot: [{figure: filter.filtered_jitter_m, x: filter.lag}]\n")),
+      "study.yaml:3:8: plot: filter.lag does not vary in this study and is not one of its "
+      "figures (varied: filter.beta, filter.min_cutoff_hz)");
+  EXPECT_EQ(error(LoadBody(two_keys + "plot: [{figure: filter.filtered_jitter_m, x: filter.lag_s,"
+                                      " y: filter.beta}]\n")),
             "study.yaml:3:8: plot: a heatmap's x must be a varied key, not the figure "
             "filter.lag_s");
-  EXPECT_EQ(error(LoadBody(two_keys +
-                           "plot: [{figure: filter.filtered_jitter_m, x: filter.beta,"
-                           " by: filter.min_cutoff_hz}]\n")),
+  EXPECT_EQ(error(LoadBody(two_keys + "plot: [{figure: filter.filtered_jitter_m, x: filter.beta,"
+                                      " by: filter.min_cutoff_hz}]\n")),
             "study.yaml:3:8: plot: by: is for x a figure (against the varied key filter.beta "
             "there is a line per value of the other varied keys already)");
-  EXPECT_EQ(error(LoadBody(two_keys +
-                           "plot: [{figure: filter.filtered_jitter_m, x: filter.lag_s,"
-                           " by: seed}]\n")),
+  EXPECT_EQ(error(LoadBody(two_keys + "plot: [{figure: filter.filtered_jitter_m, x: filter.lag_s,"
+                                      " by: seed}]\n")),
             "study.yaml:3:8: plot: seed does not vary in this study (varied: filter.beta, "
             "filter.min_cutoff_hz)");
   // a key of some list entries only varies (it is absent from the others)

@@ -113,9 +113,9 @@ slurm: {partition: short, time: "1-00:30:00", cpus_per_task: 2, mem: 2G, max_par
 }
 
 TEST(StudyLoader, APlotAgainstAFigureHasALinePerValueOfBy) {
-  const Study s = LoadStudy(WriteStudy(
-      "figures: [filter.filtered_jitter_m, filter.lag_s]\n"
-      "plot: [{figure: filter.filtered_jitter_m, x: filter.lag_s, by: filter.beta}]\n"));
+  const Study s = LoadStudy(
+      WriteStudy("figures: [filter.filtered_jitter_m, filter.lag_s]\n"
+                 "plot: [{figure: filter.filtered_jitter_m, x: filter.lag_s, by: filter.beta}]\n"));
   ASSERT_EQ(s.plots.size(), 1u);
   EXPECT_EQ(s.plots[0].figure, "filter.filtered_jitter_m");
   EXPECT_EQ(s.plots[0].x, "filter.lag_s");
