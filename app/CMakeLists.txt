@@ -73,6 +73,7 @@ add_library(teleop_app STATIC
   study/results_table.cc
   study/study_expansion.cc
   study/study_loader.cc
+  study/study_plots.cc
 )
 target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

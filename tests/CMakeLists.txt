@@ -94,6 +94,7 @@ add_executable(app_tests
   app/stylus_sources_test.cc
   app/study_expansion_test.cc
   app/study_loader_test.cc
+  app/study_plots_test.cc
   app/study_sweep_test.cc
   app/teleop_error_test.cc
   app/udp_stylus_test.cc
