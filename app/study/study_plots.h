@@ -27,7 +27,7 @@
 ///   points are its runs in run order, joined with markers. A run lacking either figure is a gap.
 /// - Heatmap (y set): the figure over x (horizontal, columns) × y (vertical, rows), each key's
 ///   values in the order above, one colored cell per pair with the value printed in it ("%.3g");
-///   a cell with no run that has a value is left empty. One panel per distinct combination of
+///   a cell with no run that has a value is left empty (grey). One panel per combination of
 ///   the other varied keys' values (first-seen order, titled as a line above), in one PNG (a
 ///   gnuplot multiplot, about square); every panel shares one color range. Runs that fall into
 ///   one cell of one panel (only when runs repeat a combination of every varied key) are shown
