@@ -47,6 +47,7 @@ add_library(teleop_app STATIC
   report/csv_log_writer.cc
   report/json_writer.cc
   report/junit_writer.cc
+  report/gnuplot.cc
   report/plots.cc
   report/udp_telemetry.cc
   run/interaction_metrics.cc
@@ -76,6 +77,7 @@ add_library(teleop_app STATIC
   study/results_table.cc
   study/study_expansion.cc
   study/study_loader.cc
+  study/study_plots.cc
 )
 target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
