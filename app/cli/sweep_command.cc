@@ -7,12 +7,14 @@
 
 #include "app/model/source_tree.h"
 #include "app/report/atomic_file.h"
+#include "app/report/gnuplot.h"
 #include "app/run/interrupt.h"
 #include "app/scenario/scenario_loader.h"
 #include "app/study/local_launcher.h"
 #include "app/study/slurm_launcher.h"
 #include "app/study/study_expansion.h"
 #include "app/study/study_loader.h"
+#include "app/study/study_plots.h"
 #include "app/study/study_results.h"
 #include "app/teleop_error.h"
 
@@ -94,6 +96,14 @@ int WriteStudyResults(const Study& study, const StudyScenarios& scenarios,
                       const std::string& root, bool quiet, std::ostream& out) {
   const ResultsTable table = CollectResults(study, scenarios, runs, checked, root);
   WriteResults(table, root);
+  // the plots: a second Ctrl-C abandons them, the results stay
+  if (!study.plots.empty()) {
+    try {
+      WriteStudyPlots(table, study.plots, root + "/plots", [] { return *InterruptCount() > 1; });
+    } catch (const PlotsCancelled&) {
+      // nothing half-drawn is left
+    }
+  }
   std::size_t ok = 0, failed = 0, errors = 0;
   for (const RunRecord& r : table.runs) {
     ok += r.status == RunStatus::kOk;
