@@ -22,6 +22,10 @@ packages=(
   # the fuzz targets (tests/fuzz): clang++ builds them, libFuzzer's runtime ships in
   # libclang-rt-14-dev on bookworm (the compiler-rt of clang 14)
   clang libclang-rt-14-dev
+  # the Slurm launcher's tests (label slurm) run a real single-node cluster:
+  # tests/support/slurm_cluster.sh starts munged, slurmctld and slurmd itself (no systemd needed;
+  # apt does not start them in containers, where policy-rc.d refuses it)
+  slurm-wlm munge
 )
 
 missing=()
