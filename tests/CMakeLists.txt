@@ -148,6 +148,29 @@ if(TELEOP_WITH_RENDER)
   DISCOVERY_TIMEOUT 30)
 endif()
 
+# slurm: a real single-node Slurm cluster (munged, slurmctld and slurmd, every file of theirs in
+# build/tests/tmp/slurm: tests/support/slurm_cluster.sh), started before the first test that needs
+# it and stopped after the last, also when tests fail (a ctest fixture). It needs root and
+# Debian's slurm-wlm and munge (scripts/setup.sh). Tests that need the cluster:
+#   FIXTURES_REQUIRED slurm_cluster, ENVIRONMENT SLURM_CONF=${TELEOP_SLURM_CONF}
+# (and LABELS slurm).
+set(TELEOP_SLURM_DIR ${TELEOP_TEST_TMPDIR}/slurm)
+set(TELEOP_SLURM_CONF ${TELEOP_SLURM_DIR}/slurm.conf)
+add_test(NAME slurm_cluster_start
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/slurm_cluster.sh start ${TELEOP_SLURM_DIR})
+set_tests_properties(slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster LABELS slurm
+  TIMEOUT 150)
+add_test(NAME slurm_cluster_stop
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/slurm_cluster.sh stop ${TELEOP_SLURM_DIR})
+set_tests_properties(slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluster LABELS slurm
+  TIMEOUT 60)
+# a job array and an afterany job on it, as the Slurm launcher submits them
+add_test(NAME slurm_cluster_smoke
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/slurm_smoke_test.sh
+    ${TELEOP_TEST_TMPDIR}/slurm_smoke)
+set_tests_properties(slurm_cluster_smoke PROPERTIES FIXTURES_REQUIRED slurm_cluster LABELS slurm
+  ENVIRONMENT "SLURM_CONF=${TELEOP_SLURM_CONF}" TIMEOUT 180)
+
 add_subdirectory(bench)
 
 # fuzz: libFuzzer targets built with clang++, each fuzzed briefly by ctest (label fuzz)

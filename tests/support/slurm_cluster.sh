@@ -293,7 +293,7 @@ start_cluster() {
   node=$(sed -n 's/.*NodeName=\([^ ]*\).*/\1/p' <<<"$hw")
   cpus=$(sed -n 's/.*CPUs=\([0-9]*\).*/\1/p' <<<"$hw")
   mem=$(sed -n 's/.*RealMemory=\([0-9]*\).*/\1/p' <<<"$hw")
-  [ -n "$node" ] && [ -n "$cpus" ] && [ -n "$mem" ] || fail "cannot read slurmd -C: $hw"
+  if [ -z "$node" ] || [ -z "$cpus" ] || [ -z "$mem" ]; then fail "cannot read slurmd -C: $hw"; fi
   mem=$((mem * 95 / 100))
 
   # ports: chosen and bound under one lock, so two builds starting together never pick the same

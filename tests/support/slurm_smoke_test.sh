@@ -13,7 +13,7 @@
 # Usage: SLURM_CONF=... slurm_smoke_test.sh WORKDIR   (WORKDIR is emptied first)
 set -euo pipefail
 
-[ $# -eq 1 ] && [[ $1 == /* ]] || { echo "usage: $0 WORKDIR (absolute)" >&2; exit 2; }
+if [ $# -ne 1 ] || [[ $1 != /* ]]; then echo "usage: $0 WORKDIR (absolute)" >&2; exit 2; fi
 [ -n "${SLURM_CONF:-}" ] || { echo "SLURM_CONF is not set (start tests/support/slurm_cluster.sh)" >&2; exit 2; }
 work=$1
 rm -rf "$work"
@@ -33,6 +33,7 @@ expect_file() {  # FILE EXPECTED-CONTENT
 
 export TELEOP_SMOKE_MARK="from-the-submitter-$$"
 # single quotes: the variables expand in the task, not here
+# shellcheck disable=SC2016
 array_id=$(sbatch --parsable --array=0-2%2 --job-name=smoke_array --output="$work/array_%A_%a.log" \
   --wrap 'echo "$SLURM_ARRAY_TASK_ID $SLURM_ARRAY_JOB_ID $PWD $TELEOP_SMOKE_MARK" \
             > "out/$SLURM_ARRAY_TASK_ID"; [ "$SLURM_ARRAY_TASK_ID" != 1 ] || exit 3')
