@@ -85,7 +85,7 @@ kill_leftover_steps() {
     { read -r comm < "$p/comm"; } 2>/dev/null || true
     [[ $comm == slurmstepd* ]] || continue
     for fd in "$p"/fd/*; do
-      if [[ $(readlink "$fd" 2>/dev/null || true) == "$dir"/* ]]; then
+      if [[ $(readlink "$fd" 2>/dev/null || true) == "$dir/log/slurmd.log" ]]; then
         doomed+=("${p#/proc/}")
         break
       fi
@@ -343,6 +343,13 @@ DIR=${DIR%/}
 [ -n "$DIR" ] || usage
 case $1 in
   start) start_cluster ;;
-  stop) stop_cluster "$DIR"; log "stopped $DIR" ;;
+  stop)
+    if [ -e "$DIR/.slurm_cluster" ]; then
+      stop_cluster "$DIR"
+      log "stopped $DIR"
+    else
+      log "no cluster in $DIR: nothing to stop"
+    fi
+    ;;
   *) usage ;;
 esac
