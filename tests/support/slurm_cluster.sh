@@ -215,8 +215,9 @@ SlurmctldPidFile=$DIR/log/slurmctld.pid
 SlurmdPidFile=$DIR/log/slurmd.pid
 SlurmctldLogFile=$DIR/log/slurmctld.log
 SlurmdLogFile=$DIR/log/slurmd.log
-# no cgroups (unprivileged containers cannot use proctrack/cgroup or task/cgroup): processes are
-# tracked through their parents, tasks are not confined, so no cgroup.conf is needed
+# no cgroups (unprivileged containers cannot use proctrack/cgroup or task/cgroup), so no
+# cgroup.conf: linuxproc "uses linux process tree using parent process IDs" (slurm.conf(5) warns it
+# misses processes that leave the tree), and tasks are not confined
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 JobAcctGatherType=jobacct_gather/none
@@ -228,7 +229,8 @@ MpiDefault=none
 SchedulerType=sched/backfill
 SelectType=select/cons_tres
 SelectTypeParameters=CR_CPU
-# a node that was DOWN (e.g. slurmd restarted) is back once its slurmd registers
+# slurm.conf(5): "A DOWN node will become available for use upon registration with a valid
+# configuration", i.e. its memory, CPU count etc. at least what is configured here
 ReturnToService=2
 # finished jobs stay visible to squeue/scontrol (and to sbatch --wait) for MinJobAge seconds;
 # 300 is the default, said here because sbatch --wait needs the finished job still known.
@@ -236,7 +238,8 @@ ReturnToService=2
 MinJobAge=300
 SlurmctldDebug=info
 SlurmdDebug=info
-# this machine as slurmd -C reports it (RealMemory a little below: above it drains the node)
+# this machine as slurmd -C reports it; RealMemory (MiB) 5 % below, as more than the node has
+# is an invalid registration (the node drains); memory is no consumable here (CR_CPU)
 NodeName=$node NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem_mib State=UNKNOWN
 PartitionName=debug Nodes=$node Default=YES MaxTime=INFINITE State=UP
 EOF
@@ -339,6 +342,9 @@ start_cluster() {
 [ $# -eq 2 ] || usage
 DIR=$2
 [[ $DIR == /* ]] || { log "DIR must be an absolute path: $DIR"; exit 2; }
+# it goes into slurm.conf values, which end at white space and '#'
+[[ $DIR =~ ^[A-Za-z0-9_./+-]+$ ]] ||
+  { log "DIR may hold only letters, digits and _ . / + -: $DIR"; exit 2; }
 DIR=${DIR%/}
 [ -n "$DIR" ] || usage
 case $1 in
