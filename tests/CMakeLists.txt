@@ -7,6 +7,15 @@ set(TELEOP_TEST_TMPDIR ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 file(MAKE_DIRECTORY ${TELEOP_TEST_TMPDIR})
 set(TELEOP_TEST_ENV "TEST_TMPDIR=${TELEOP_TEST_TMPDIR}")
 
+# a real single-node Slurm cluster (munged, slurmctld and slurmd, every file of theirs in
+# build/tests/tmp/slurm: tests/support/slurm_cluster.sh), started before the first test that needs
+# it and stopped after the last, also when tests fail: the ctest fixture slurm_cluster, defined
+# below. It needs root and Debian's slurm-wlm and munge (scripts/setup.sh). Tests that need the
+# cluster: FIXTURES_REQUIRED slurm_cluster, ENVIRONMENT SLURM_CONF=${TELEOP_SLURM_CONF}
+# (and LABELS slurm).
+set(TELEOP_SLURM_DIR ${TELEOP_TEST_TMPDIR}/slurm)
+set(TELEOP_SLURM_CONF ${TELEOP_SLURM_DIR}/slurm.conf)
+
 add_library(teleop_test_support STATIC
   support/allocation_counter.cc
   support/dynamixel_emulator.cc
@@ -148,14 +157,7 @@ if(TELEOP_WITH_RENDER)
   DISCOVERY_TIMEOUT 30)
 endif()
 
-# slurm: a real single-node Slurm cluster (munged, slurmctld and slurmd, every file of theirs in
-# build/tests/tmp/slurm: tests/support/slurm_cluster.sh), started before the first test that needs
-# it and stopped after the last, also when tests fail (a ctest fixture). It needs root and
-# Debian's slurm-wlm and munge (scripts/setup.sh). Tests that need the cluster:
-#   FIXTURES_REQUIRED slurm_cluster, ENVIRONMENT SLURM_CONF=${TELEOP_SLURM_CONF}
-# (and LABELS slurm).
-set(TELEOP_SLURM_DIR ${TELEOP_TEST_TMPDIR}/slurm)
-set(TELEOP_SLURM_CONF ${TELEOP_SLURM_DIR}/slurm.conf)
+# slurm: the fixture slurm_cluster (its variables are set at the top of this file)
 add_test(NAME slurm_cluster_start
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/slurm_cluster.sh start ${TELEOP_SLURM_DIR})
 set_tests_properties(slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster LABELS slurm
