@@ -102,6 +102,7 @@ add_executable(app_tests
   app/seiko_ik_test.cc
   app/stylus_sources_test.cc
   app/study_expansion_test.cc
+  app/study_launcher_test.cc
   app/study_loader_test.cc
   app/study_plots_test.cc
   app/study_sweep_test.cc
@@ -110,6 +111,7 @@ add_executable(app_tests
   app/udp_telemetry_test.cc
   app/urdf_chain_loader_test.cc
   app/wall_clock_pacer_test.cc
+  app/worker_pool_test.cc
   app/yaml_fields_test.cc
 )
 target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})
@@ -139,6 +141,7 @@ add_executable(integration_tests
   integration/baseline_test.cc
   integration/interrupt_test.cc
   integration/run_outcome_test.cc
+  integration/sweep_test.cc
   integration/scenario_regression_test.cc
 )
 target_link_libraries(integration_tests PRIVATE teleop_app teleop_test_support GTest::gtest_main
@@ -173,6 +176,18 @@ add_test(NAME slurm_cluster_smoke
     ${TELEOP_TEST_TMPDIR}/slurm_smoke)
 set_tests_properties(slurm_cluster_smoke PROPERTIES FIXTURES_REQUIRED slurm_cluster LABELS slurm
   ENVIRONMENT "SLURM_CONF=${TELEOP_SLURM_CONF}" TIMEOUT 180)
+# the Slurm launcher: a study on the cluster against the local launcher (the jobs run the built
+# binary that submitted them)
+add_executable(slurm_tests slurm/slurm_launcher_test.cc)
+target_link_libraries(slurm_tests PRIVATE teleop_app teleop_test_support GTest::gtest_main
+  teleop_warnings)
+add_dependencies(slurm_tests teleop)
+# (the cluster's slurm.conf is compiled in: one ENVIRONMENT list of two entries does not survive
+# gtest_discover_tests' PROPERTIES)
+target_compile_definitions(slurm_tests PRIVATE TELEOP_BINARY="$<TARGET_FILE:teleop>"
+  TELEOP_SLURM_CONF="${TELEOP_SLURM_CONF}")
+gtest_discover_tests(slurm_tests PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster
+  ENVIRONMENT "${TELEOP_TEST_ENV}" TIMEOUT 300 DISCOVERY_TIMEOUT 30)
 
 add_subdirectory(bench)
 

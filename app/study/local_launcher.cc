@@ -224,7 +224,7 @@ LocalLaunchReport LaunchLocally(const std::vector<StudyRun>& runs,
   WorkerPool pool;
   std::size_t next = 0;
   bool passed_on = false;
-  while (next < todo.size() || pool.running() > 0) {
+  while (pool.running() > 0 || (next < todo.size() && !interrupted())) {
     while (!interrupted() && next < todo.size() && pool.running() < std::size_t(options.jobs)) {
       const std::size_t i = todo[next++];
       const StudyRun& run = runs[i];

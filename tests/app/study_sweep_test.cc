@@ -1,5 +1,5 @@
 // `teleop sweep --dry-run`: the study or suite loaded, expanded and checked, the run table printed,
-// nothing written; bad input is exit 2 before anything runs; --dry-run is required.
+// nothing written; bad input is exit 2 before anything runs.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -58,13 +58,31 @@ TEST(SweepCommand, ASuiteIsItsScenariosAsTheyAre) {
             "0001  free_motion  3\n");
 }
 
-TEST(SweepCommand, DryRunIsRequiredWhileNoLauncherIsBuilt) {
-  const testing::CliResult r = RunTeleop({"sweep", Scenario("box_press")});
+TEST(SweepCommand, StudiesRefuseTheRealArmAndLiveStyluses) {
+  testing::CliResult r = RunTeleop({"sweep", Scenario("box_press"), "--set",
+                                    "robot.backend=hardware", "--dry-run"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, "teleop sweep: --dry-run is required\nRun 'teleop sweep --help' for usage.\n");
-  const testing::CliResult help = RunTeleop({"sweep", "--help"});
-  EXPECT_EQ(help.code, 0);
-  EXPECT_NE(help.out.find("Only --dry-run is built yet"), std::string::npos) << help.out;
+  EXPECT_NE(r.err.find("robot.backend: hardware; a study runs in the simulation"),
+            std::string::npos)
+      << r.err;
+  r = RunTeleop({"sweep", Scenario("box_press"), "--set", "master.source=udp", "--dry-run"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("master.source: a live device"), std::string::npos) << r.err;
+}
+
+TEST(SweepCommand, BadLauncherOptionsAreExit2) {
+  testing::CliResult r = RunTeleop({"sweep", Scenario("box_press"), "--shard", "2/2"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "teleop sweep: --shard 2/2: expected I/N with whole numbers 0 <= I < N\n");
+  r = RunTeleop({"sweep", Scenario("box_press"), "--keep", "everything"});
+  EXPECT_EQ(r.code, 2);
+  r = RunTeleop({"sweep", Scenario("box_press"), "--jobs", "0"});
+  EXPECT_EQ(r.code, 2);
+  r = RunTeleop({"sweep", Scenario("box_press"), "--launcher", "slurm", "--time", "1h"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("expected a Slurm time limit"), std::string::npos) << r.err;
+  r = RunTeleop({"sweep", Scenario("box_press"), "--shard", "0/2", "--collect"});
+  EXPECT_EQ(r.code, 2);
 }
 
 TEST(SweepCommand, BadInputIsExit2BeforeAnythingRuns) {

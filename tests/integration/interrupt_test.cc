@@ -16,6 +16,7 @@
 
 #include "app/io/time_series_csv.h"
 #include "app/model/source_tree.h"
+#include "tests/support/child_teleop.h"
 #include "tests/support/dynamixel_emulator.h"
 #include "tests/support/temp_file.h"
 
@@ -31,23 +32,8 @@ std::string Slurp(const std::string& path) {
   return s.str();
 }
 
-// `teleop` with `args`, stdout and stderr into files in `dir`
 pid_t Spawn(const std::vector<std::string>& args, const std::string& dir) {
-  fs::create_directories(dir);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int out = open((dir + "/stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = open((dir + "/stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(out, STDOUT_FILENO);
-    dup2(err, STDERR_FILENO);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(TELEOP_BINARY));
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(TELEOP_BINARY, argv.data());
-    _exit(127);
-  }
-  return pid;
+  return testing::SpawnTeleop(args, dir);
 }
 
 // waits until the run's log has grown past `bytes` (the loop is running)
@@ -61,11 +47,7 @@ bool WaitForLog(const std::string& out_dir, std::uintmax_t bytes) {
   return false;
 }
 
-int WaitForExit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
-}
+using testing::WaitForExit;
 
 double Number(const std::string& json, const std::string& key) {
   const std::size_t at = json.find("\"" + key + "\": ");
