@@ -11,7 +11,7 @@
 ///
 /// - `id`        the run's id, non-empty and unique in the file (the key of its baseline entry)
 /// - `scenario`  the scenario's name (its `name:`)
-/// - `seed`      the run's seed as a decimal integer, or empty when the study sets none
+/// - `seed`      the run's seed as a decimal integer (the scenario's, or the study's); may be empty
 /// - varied keys every key the study varies, as its dotted scenario key ("coupling.stiffness"),
 ///               in the study's order; the cell is the value as the override wrote it
 /// - `status`    `ok` (every expectation met), `failed` (an expectation failed: `message` says

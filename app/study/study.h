@@ -67,8 +67,9 @@ struct StudyPlot {
   std::string prefix;  ///< where the entry was written
 };
 
-/// slurm: the batch settings of the Slurm launcher (parsed and validated; the launcher is not
-/// built yet). Empty strings and zeros mean "not set: Slurm's default".
+/// slurm: the batch settings of the Slurm launcher (app/study/slurm_launcher.h); the command
+/// line's --partition, --time, ... override them. Empty strings and zeros mean "not set: Slurm's
+/// default".
 struct SlurmSpec {
   std::string partition;
   std::string time;  ///< sbatch --time: MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS
