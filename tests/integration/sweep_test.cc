@@ -116,6 +116,24 @@ TEST(Sweep, ASuiteExitsWithItsWorstRun) {
   EXPECT_EQ(table.runs[1].status, RunStatus::kOk) << table.runs[1].message;
 }
 
+TEST(Sweep, TheShippedSuiteMeetsEveryExpectationThroughTheSweep) {
+  const std::string dir = testing::TestTempDir();
+  fs::remove_all(dir + "/suite");
+  std::vector<std::string> args = {"sweep"};
+  for (const auto& entry : fs::directory_iterator(SourceTreeRoot() + "/scenarios")) {
+    if (entry.path().extension() == ".yaml") args.push_back(entry.path().string());
+  }
+  ASSERT_GE(args.size(), 7u);
+  args.insert(args.end(), {"--jobs", "2", "--out", dir + "/suite", "--quiet"});
+  const testing::ChildResult r = RunTeleopBinary(args, dir + "/run");
+  EXPECT_EQ(r.code, 0) << r.err;
+  const ResultsTable table = ReadResultsCsv(dir + "/suite/results.csv");
+  ASSERT_EQ(table.runs.size(), args.size() - 6);
+  for (const RunRecord& run : table.runs) {
+    EXPECT_EQ(run.status, RunStatus::kOk) << run.scenario << ": " << run.message;
+  }
+}
+
 TEST(Sweep, TheSlurmLauncherWithoutSlurmIsExit3) {
   const std::string dir = testing::TestTempDir();
   const testing::ChildResult r = RunTeleopBinary(
