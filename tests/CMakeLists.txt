@@ -149,6 +149,19 @@ target_compile_definitions(integration_tests PRIVATE TELEOP_BINARY="$<TARGET_FIL
 gtest_discover_tests(integration_tests PROPERTIES LABELS integration ENVIRONMENT "${TELEOP_TEST_ENV}"
   DISCOVERY_TIMEOUT 30)
 
+# the shipped studies (scenarios/studies/) load, expand and pass every run's check, with the
+# number of runs their README findings are about
+foreach(study IN ITEMS "coupling_stability 168" "command_rate 60" "filter_tuning 42")
+  separate_arguments(study)
+  list(GET study 0 name)
+  list(GET study 1 runs)
+  add_test(NAME shipped_study_${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/study_dry_run_test.sh $<TARGET_FILE:teleop>
+      ${PROJECT_SOURCE_DIR}/scenarios/studies/${name}.yaml ${name} ${runs}
+      ${TELEOP_TEST_TMPDIR}/shipped_study_${name})
+  set_tests_properties(shipped_study_${name} PROPERTIES LABELS unit TIMEOUT 120)
+endforeach()
+
 # render: off-screen frames and video, only in builds that can render
 if(TELEOP_WITH_RENDER)
   add_executable(render_tests render/render_test.cc)
