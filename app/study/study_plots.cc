@@ -1,6 +1,7 @@
 #include "app/study/study_plots.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -212,6 +213,9 @@ bool HasValue(const PlotLine& line) {
                      [](const LinePoint& p) { return p.value.has_value(); });
 }
 
+// gnuplot point types: filled circle, square, triangle up, triangle down, diamond
+constexpr std::array<const char*, 5> kMarkers = {"7", "5", "9", "11", "13"};
+
 std::string LineCommands(const StudyPlotData& plot) {
   std::string c;
   c += "set title " + GnuplotQuoted(plot.figure) + " font ',13'\n";
@@ -220,6 +224,7 @@ std::string LineCommands(const StudyPlotData& plot) {
   c += "set grid\nset key outside right top\n";
   if (std::none_of(plot.lines.begin(), plot.lines.end(), HasValue)) return c + NoValues(kNoValues);
   std::string plots;
+  std::size_t drawn = 0;
   for (std::size_t l = 0; l < plot.lines.size(); ++l) {
     const PlotLine& line = plot.lines[l];
     if (!HasValue(line)) continue;
@@ -230,8 +235,12 @@ std::string LineCommands(const StudyPlotData& plot) {
       c += p.value ? GnuplotNumber(p.x) + " " + GnuplotNumber(*p.value) + "\n" : "\n";
     }
     c += "EOD\n";
+    // gnuplot cycles 8 colors: each further 8 lines get the next dash and marker
+    const std::size_t group = drawn++ / 8;
     plots += std::string(plots.empty() ? "plot " : ", \\\n  ") + block +
-             " using 1:2 with linespoints lw 1.5 pt 7 ps 1 " +
+             " using 1:2 with linespoints lw 1.5 pt " +
+             std::string(kMarkers[group % kMarkers.size()]) + " ps 1 dt " +
+             std::to_string(1 + group % 5) + " " +
              (line.title.empty() ? std::string("notitle") : "title " + GnuplotQuoted(line.title));
   }
   if (!plot.x_categories.empty()) {
@@ -277,6 +286,8 @@ std::string HeatmapCommands(const StudyPlotData& plot) {
        "fs solid 1.0 noborder\n";
   c += "set palette defined (0 '#f7fbff', 0.5 '#9ecae1', 1 '#4292c6')\n";
   c += "set cbrange [" + GnuplotNumber(lo) + ":" + GnuplotNumber(hi) + "]\n";
+  // a value this close to 0 next to the others (rounding, e.g. 1e-17 J) is printed as 0
+  const std::string zero = GnuplotNumber(1e-9 * std::max(std::fabs(lo), std::fabs(hi)));
   if (!any) c += "unset colorbox\n";
   const bool panels = plot.panels.size() > 1 || !plot.panels.front().title.empty();
   // one panel: the color box names the figure (panels: the title does; a label would crowd them)
@@ -304,7 +315,8 @@ std::string HeatmapCommands(const StudyPlotData& plot) {
     const std::string block = "$p" + std::to_string(p);
     c += "plot " + block +
          " using 1:2:(0.5):(0.5):3 with boxxy fs solid 1.0 noborder lc palette notitle, \\\n  " +
-         block + " using 1:2:(sprintf('%.3g', $3)) with labels notitle\n";
+         block + " using 1:2:(sprintf('%.3g', abs($3) <= " + zero +
+         " ? 0 : $3)) with labels notitle\n";
   }
   if (panels) c += "unset multiplot\n";
   return c;

@@ -25,13 +25,16 @@
 ///   against the figure x, a line per value of the varied key `by` (default: the last of
 ///   StudyPlotKeys; none varies: one line), titled "by=value", in the order above; a line's
 ///   points are its runs in run order, joined with markers. A run lacking either figure is a gap.
+///   In both line kinds gnuplot cycles 8 colors: lines 9–16 are dashed with square markers, the
+///   next 8 with another dash and marker, and so on (5 of each).
 /// - Heatmap (y set): the figure over x (horizontal, columns) × y (vertical, rows), each key's
-///   values in the order above, one colored cell per pair with the value printed in it ("%.3g");
-///   a cell with no run that has a value is left empty (grey). One panel per combination of
-///   the other varied keys' values (first-seen order, titled as a line above), in one PNG (a
-///   gnuplot multiplot, about square); every panel shares one color range. Runs that fall into
-///   one cell of one panel (only when runs repeat a combination of every varied key) are shown
-///   as the mean of their values.
+///   values in the order above, one colored cell per pair with the value printed in it ("%.3g";
+///   a value within 1e-9 × the largest magnitude of 0 is printed as 0, so a rounding residue
+///   such as 1e-17 J reads 0); a cell with no run that has a value is left empty (grey). One
+///   panel per combination of the other varied keys' values (first-seen order, titled as a line
+///   above), in one PNG (a gnuplot multiplot, about square); every panel shares one color range.
+///   Runs that fall into one cell of one panel (only when runs repeat a combination of every
+///   varied key) are shown as the mean of their values.
 ///
 /// Files: "<figure>_vs_<x>.png" (line plots) or "<figure>_vs_<x>_<y>.png" (heatmaps), every
 /// character outside [A-Za-z0-9_.-] replaced by '_'; a name already taken by an earlier entry

@@ -216,6 +216,42 @@ TEST(StudyPlots, AHeatmapHasAPanelPerOtherKeyAndTheMeanOfRunsSharingACell) {
   EXPECT_NE(script.find("set title 'passivity=on'\n"), std::string::npos) << script;
 }
 
+TEST(StudyPlots, LinesBeyondTheEightColorsGetTheNextDashAndMarker) {
+  // 17 lines (b = 0..16), each with two points: lines 0-7 solid circles, 8-15 dashed squares,
+  // 16 the third dash with triangles
+  std::vector<RunRecord> runs;
+  for (int b = 0; b < 17; ++b) {
+    for (const char* a : {"1", "2"}) {
+      runs.push_back(MakeRun(std::to_string(runs.size()), {a, std::to_string(b)}, 1.0 + b));
+    }
+  }
+  const std::string script =
+      StudyPlotScript(BuildOne(Table({"a", "b"}, runs), Plot("a")), "out.png.partial");
+  const auto style = [&](int line) {
+    const std::string block = "$l" + std::to_string(line) + " using 1:2 with linespoints";
+    const std::size_t at = script.find(block);
+    if (at == std::string::npos) return std::string("missing");
+    const std::size_t end = script.find(" title", at);
+    return script.substr(at + block.size(), end - at - block.size());
+  };
+  EXPECT_EQ(style(0), " lw 1.5 pt 7 ps 1 dt 1") << script;
+  EXPECT_EQ(style(7), " lw 1.5 pt 7 ps 1 dt 1");
+  EXPECT_EQ(style(8), " lw 1.5 pt 5 ps 1 dt 2");
+  EXPECT_EQ(style(15), " lw 1.5 pt 5 ps 1 dt 2");
+  EXPECT_EQ(style(16), " lw 1.5 pt 9 ps 1 dt 3");
+}
+
+TEST(StudyPlots, AHeatmapPrintsARoundingResidueAsZero) {
+  // energies: 0.4 J and a passive run's 1e-17 J; the label prints as 0 what lies within
+  // 1e-9 × 0.4 J of 0 (that product in doubles: 4.0000000000000007e-10)
+  const ResultsTable table =
+      Table({"x", "y"}, {MakeRun("0000", {"0", "0"}, 0.4), MakeRun("0001", {"1", "0"}, 1e-17)});
+  const std::string script = StudyPlotScript(BuildOne(table, Plot("x", "y")), "out.png.partial");
+  EXPECT_NE(script.find("(sprintf('%.3g', abs($3) <= 4.0000000000000007e-10 ? 0 : $3))"),
+            std::string::npos)
+      << script;
+}
+
 TEST(StudyPlots, FileNamesAreSanitisedAndDuplicatesNumbered) {
   const ResultsTable table = Table({"mapping.offset m/x"}, {MakeRun("0000", {"[0, 0]"}, 1.0)});
   const std::vector<StudyPlotData> plots = BuildStudyPlots(
