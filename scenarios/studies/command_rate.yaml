@@ -3,8 +3,9 @@
 #
 # free_motion: the stylus circles in free space (6 cm radius at the arm, 0.25 Hz), the operator's
 # hand model on. The arm gets a joint command at rates.command_hz; each Dynamixel goal is reached
-# along a time-based profile of command.moving_time_s (accel_time_s stays at its default), so the
-# arm lags the target by about the moving time. The coupling renders that lag as drag with
+# along a time-based profile of command.moving_time_s (accel_time_s stays at its default 0.075 s,
+# clamped to half the moving time below 0.15 s as the firmware does), so the arm lags the target
+# by about the moving time. The coupling renders that lag as drag with
 # haptics.reference: raw (spring to the mapped target); expected (spring to the arm position the
 # commands should give) renders only what the commands cannot explain.
 #
