@@ -100,6 +100,9 @@ struct Study {
   /// variant's)
   bool all_figures{true};
   std::vector<Expectation> expect;  ///< judged on every run, besides the scenario's own
+  /// false: the scenarios' own expect: is dropped (a study that moves a scenario far from what
+  /// its expectations were written for judges only its own)
+  bool scenario_expect{true};
   std::vector<StudyPlot> plots;
   SlurmSpec slurm;
 };

@@ -92,7 +92,9 @@ void CheckKeysOnce(const Study& study) {
                        "; expected one source for each key");
     }
   };
-  for (const StudyValue& s : study.set) claim(KeyOf(s.text), "--set", s.prefix);
+  for (const StudyValue& s : study.set) {
+    claim(KeyOf(s.text), s.prefix == "--set " ? "--set" : "set", s.prefix);
+  }
   for (const GridAxis& axis : study.grid) {
     claim(axis.key, "grid", axis.values.front().prefix);
   }

@@ -173,6 +173,17 @@ void ReadGrid(const YAML::Node& node, const std::string& file, Study* study) {
   }
 }
 
+void ReadSet(const YAML::Node& node, const std::string& file, Study* study) {
+  if (!node.IsMap() || node.size() == 0) {
+    Fail(file, node, "set", "expected a map of key: value with at least one key");
+  }
+  for (const auto& item : node) {
+    const std::string key = item.first.Scalar();
+    if (!IsDottedKey(key)) Fail(file, item.first, "set", "expected a dotted scenario key");
+    study->set.push_back({key + "=" + ValueText(item.second), At(file, item.second)});
+  }
+}
+
 void ReadList(const YAML::Node& node, const std::string& file, Study* study) {
   if (!node.IsSequence() || node.size() == 0) {
     Fail(file, node, "list", "expected a non-empty list of maps key: value");
@@ -488,9 +499,11 @@ Study LoadStudy(const std::string& path) {
   const std::vector<std::pair<const char*, void (*)(const YAML::Node&, const std::string&, Study*)>>
       blocks = {{"scenarios", ReadScenarios}, {"grid", ReadGrid},   {"list", ReadList},
                 {"random", ReadRandom},       {"seeds", ReadSeeds}, {"figures", ReadFigures},
-                {"plot", ReadPlots},          {"slurm", ReadSlurm}};
+                {"plot", ReadPlots},          {"slurm", ReadSlurm},
+                {"set", ReadSet}};
   for (const auto& block : blocks) top.Skip(block.first);
   top.Skip("expect");
+  top.Bool("scenario_expect", &study.scenario_expect);
   top.RejectUnknownKeys();  // a misspelt block first: its absence would mislead
   for (const auto& [key, read] : blocks) {
     if (const YAML::Node node = root[key]) read(node, path, &study);

@@ -6,6 +6,8 @@
 ///
 ///   name: coupling              # renders/<name>/; default: the file's stem
 ///   scenarios: [box_press.yaml] # one path or a list, relative to the study file
+///   set:                        # key → value, every run (as --set)
+///     duration_s: 4
 ///   grid:                       # key → values (a list, or "range(start, stop, step)")
 ///     haptics.stiffness_n_per_m: [200, 400, 800]
 ///     faults.latency_s: range(0, 0.15, 0.05)
@@ -21,6 +23,7 @@
 ///   seeds: 3                    # seeds 0, 1, 2 (or a list: [4, 8]); sets the scenario's seed
 ///   figures: [feedback.max_force_n]   # the results' columns (default: every figure)
 ///   expect: {feedback.max_force_n: {max: 3.3}}  # judged on every run, as in a scenario
+///   scenario_expect: false      # drop the scenarios' own expect: (default true: judged too)
 ///   plot:                       # drawn as app/study/study_plots.h says:
 ///     - {figure: feedback.max_force_n, x: faults.latency_s}   # a line per other key's values
 ///     - {figure: filter.filtered_jitter_m, x: filter.lag_s, by: filter.beta}  # figure vs figure

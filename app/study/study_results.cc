@@ -109,6 +109,7 @@ bool RunIsComplete(const std::string& run_dir, const std::string& resolved_yaml)
 Scenario StudyRunScenario(const StudyScenarios& scenarios, const Study& study,
                           const StudyRun& run) {
   Scenario scenario = scenarios.Load(run);
+  if (!study.scenario_expect) scenario.expect.clear();
   scenario.expect.insert(scenario.expect.end(), study.expect.begin(), study.expect.end());
   return scenario;
 }

@@ -62,7 +62,7 @@ void ForgetRunOutcome(const std::string& run_dir);
 bool RunIsComplete(const std::string& run_dir, const std::string& resolved_yaml);
 
 /// The scenario a study's run runs: the run's scenario with the study's expect appended to its
-/// own (so summary.json judges both).
+/// own (so summary.json judges both), or replacing it with `scenario_expect: false`.
 Scenario StudyRunScenario(const StudyScenarios& scenarios, const Study& study,
                           const StudyRun& run);
 

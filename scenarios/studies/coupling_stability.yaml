@@ -17,14 +17,16 @@
 #
 #   build/app/teleop sweep scenarios/studies/coupling_stability.yaml --jobs 2
 #
-# 168 runs. The scenario's own expectations are judged on every run and most fail here (the light
-# touch changes its forces), so the sweep exits 1; the figures are what this study reads. Findings:
+# 168 runs. box_press's own expectations were written for its deep press, so this study drops them
+# (scenario_expect: false): the figures are what it reads, and the sweep exits 0. Findings:
 # README.md, "Shipped studies".
 name: coupling_stability
 scenarios: ../box_press.yaml
+scenario_expect: false
+set:
+  master.stale_after_s: 0.5                 # above the largest latency
+  master.synthetic.press_m: [0, -0.065, 0]  # the light touch
 grid:
-  master.stale_after_s: [0.5]                 # fixed: above the largest latency
-  master.synthetic.press_m: ["[0, -0.065, 0]"]  # fixed: the light touch
   haptics.reference: [raw, expected]
   haptics.passivity.enabled: [false, true]
   haptics.stiffness_n_per_m: [100, 200, 400, 800, 1600, 3200]

@@ -188,6 +188,18 @@ TEST(StudyLauncher, AnInterruptedLauncherStartsNothingMore) {
   EXPECT_EQ(report.recorded, std::vector<bool>(4, false));
 }
 
+TEST(StudyLauncher, ARunJudgesTheStudysExpectationsWithOrInsteadOfTheScenarios) {
+  FourRuns f;
+  f.study.expect = {{"contact.max_force_n", 0.0, 10.0}};
+  const Scenario both = StudyRunScenario(f.scenarios, f.study, f.runs[0]);
+  ASSERT_GT(both.expect.size(), 1u);
+  EXPECT_EQ(both.expect.back().metric, "contact.max_force_n");
+  f.study.scenario_expect = false;
+  const Scenario only = StudyRunScenario(f.scenarios, f.study, f.runs[0]);
+  ASSERT_EQ(only.expect.size(), 1u);
+  EXPECT_EQ(only.expect[0].metric, "contact.max_force_n");
+}
+
 TEST(StudyLauncher, ShardsSplitTheRunsIntoContiguousBlocks) {
   EXPECT_EQ(ParseShard("1/3").index, 1u);
   EXPECT_EQ(ParseShard("1/3").count, 3u);

@@ -142,7 +142,7 @@ TEST(StudyLoader, DefaultsAreTheFileNameEveryFigureAndOneRelativeScenario) {
 TEST(StudyLoader, BadInputNamesFileLineAndKey) {
   EXPECT_EQ(ErrorOf("gird: {a: [1]}\n"),
             "study.yaml:2:1: gird: unknown key (expected one of: name, scenarios, grid, list, "
-            "random, seeds, figures, plot, slurm, expect)");
+            "random, seeds, figures, plot, slurm, set, expect, scenario_expect)");
   EXPECT_EQ(ErrorOf("grid: {faults.latency_s: [0]}\ngrid: {faults.latency_s: [1]}\n"),
             "study.yaml:3:1: grid: set twice (lines 2 and 3); expected each key once");
   EXPECT_EQ(ErrorOf("grid:\n  faults.latency_s: []\n"),
@@ -312,6 +312,26 @@ TEST(StudyLoader, CommandLineGridSeedsAndSet) {
             "--set duration_s: expected key=value (e.g. haptics.deadband_m=0.003)");
   EXPECT_EQ(SuiteStudy({BoxPress(), BoxPress()}).name, "suite");
   EXPECT_THROW(SuiteStudy({testing::TestTempDir() + "/absent.yaml"}), StudyError);
+}
+
+TEST(StudyLoader, SetAppliesToEveryRunAndScenarioExpectCanBeDropped) {
+  const std::string path = WriteStudy(R"(set:
+  duration_s: 4
+  master.synthetic.press_m: [0, -0.065, 0]
+scenario_expect: false
+)");
+  const Study s = LoadStudy(path);
+  ASSERT_EQ(s.set.size(), 2u);
+  EXPECT_EQ(s.set[0].text, "duration_s=4");
+  EXPECT_EQ(s.set[1].text, "master.synthetic.press_m=[0, -0.065, 0]");
+  EXPECT_EQ(s.set[0].prefix, path + ":3:15: ");
+  EXPECT_FALSE(s.scenario_expect);
+  EXPECT_TRUE(LoadStudy(WriteStudy("seeds: 2\n")).scenario_expect);
+  EXPECT_EQ(ErrorOf("set: {}\n"),
+            "study.yaml:2:6: set: expected a map of key: value with at least one key");
+  EXPECT_THROW(LoadStudy(WriteStudy("set: {a..b: 4}\n")), BadInputError);
+  EXPECT_EQ(ErrorOf("scenario_expect: maybe\n"),
+            "study.yaml:2:18: scenario_expect: expected true or false, got 'maybe'");
 }
 
 }  // namespace
