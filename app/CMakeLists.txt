@@ -95,7 +95,8 @@ if(TELEOP_WITH_RENDER)
     render/video_encoder.cc
     run/video_recording.cc)
   target_include_directories(teleop_app PRIVATE ${OSMESA_INCLUDE_DIR})
-  target_link_libraries(teleop_app PRIVATE ${OSMESA_LIBRARY})
+  # OSMesa is dlopen()ed by render/osmesa_context.cc when a video is made, not linked
+  target_link_libraries(teleop_app PRIVATE ${CMAKE_DL_LIBS})
 else()
   target_sources(teleop_app PRIVATE run/video_recording_disabled.cc)
 endif()
