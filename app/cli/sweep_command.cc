@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 
 #include "app/model/source_tree.h"
 #include "app/report/atomic_file.h"
@@ -90,11 +91,9 @@ std::vector<std::string> ResolvedYamls(const Study& study, const StudyScenarios&
   return texts;
 }
 
-/// results.csv, results.json and the plots of `runs`; prints the headline; returns the exit code.
-int WriteStudyResults(const Study& study, const StudyScenarios& scenarios,
-                      const std::vector<StudyRun>& runs, const std::vector<CheckedRun>& checked,
-                      const std::string& root, bool quiet, std::ostream& out) {
-  const ResultsTable table = CollectResults(study, scenarios, runs, checked, root);
+/// results.csv, results.json and the plots of `table`; prints the headline; returns the exit code.
+int WriteStudyResults(const Study& study, const ResultsTable& table, const std::string& root,
+                      bool quiet, std::ostream& out) {
   WriteResults(table, root);
   // the plots: a second Ctrl-C abandons them, the results stay
   if (!study.plots.empty()) {
@@ -253,7 +252,8 @@ int RunSweep(const SweepOptions& options, bool terminal, std::ostream& out, std:
   }
 
   if (options.collect) {
-    return WriteStudyResults(study, scenarios, runs, checked, root, options.quiet, out);
+    return WriteStudyResults(study, CollectResults(study, scenarios, runs, checked, root), root,
+                             options.quiet, out);
   }
 
   // the local launcher: the shard's runs (all, without --shard)
@@ -271,6 +271,13 @@ int RunSweep(const SweepOptions& options, bool terminal, std::ostream& out, std:
   launch.progress = options.quiet ? nullptr : &out;
   launch.terminal = terminal;
   launch.interrupts = InterruptCount();
+  // each run's row is collected as it ends, while the others run, not all after the last one
+  std::vector<std::optional<RunRecord>> rows(mine.size());
+  if (options.shard.empty()) {
+    launch.on_recorded = [&](std::size_t i) {
+      rows[i] = CollectRun(study, scenarios, mine[i], mine_checked[i], root, false);
+    };
+  }
   const LocalLaunchReport report =
       LaunchLocally(mine, TeleopStudyRun(study, scenarios, keep, InterruptCount()), launch);
   if (!options.quiet && report.skipped > 0) {
@@ -279,21 +286,22 @@ int RunSweep(const SweepOptions& options, bool terminal, std::ostream& out, std:
   if (!options.shard.empty()) {
     return report.interrupted ? kExitInterrupted : kExitOk;
   }
-  if (report.interrupted) {
-    // the results so far: every run that has a record
-    std::vector<StudyRun> done;
-    std::vector<CheckedRun> done_checked;
-    for (std::size_t i = 0; i < mine.size(); ++i) {
-      if (!report.recorded[i]) continue;
-      done.push_back(mine[i]);
-      done_checked.push_back(mine_checked[i]);
+  // the rows of the runs kept by --resume (verified), and after a Ctrl-C only the recorded runs
+  std::vector<RunRecord> records;
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    if (rows[i]) {
+      records.push_back(std::move(*rows[i]));
+    } else if (report.recorded[i] || !report.interrupted) {
+      records.push_back(CollectRun(study, scenarios, mine[i], mine_checked[i], root));
     }
-    WriteStudyResults(study, scenarios, done, done_checked, root, options.quiet, out);
-    err << "teleop sweep: interrupted; " << done.size() << " of " << runs.size()
-        << " runs recorded; `teleop sweep ... --resume` runs the rest\n";
-    return kExitInterrupted;
   }
-  return WriteStudyResults(study, scenarios, mine, mine_checked, root, options.quiet, out);
+  const std::size_t recorded = records.size();
+  const int code = WriteStudyResults(study, AssembleResults(study, std::move(records), root), root,
+                                     options.quiet, out);
+  if (!report.interrupted) return code;
+  err << "teleop sweep: interrupted; " << recorded << " of " << runs.size()
+      << " runs recorded; `teleop sweep ... --resume` runs the rest\n";
+  return kExitInterrupted;
 }
 
 }  // namespace teleop::app

@@ -242,6 +242,7 @@ LocalLaunchReport LaunchLocally(const std::vector<StudyRun>& runs,
       const RunOutcome outcome = OutcomeOf(runs[end.job].id, end);
       WriteRunOutcome(RunDir(options.root, outcome.id), outcome);
       report.recorded[end.job] = true;
+      if (options.on_recorded) options.on_recorded(end.job);
       ++report.ran;
       report.failed += outcome.status == RunStatus::kFailed;
       report.errors += outcome.status == RunStatus::kError;

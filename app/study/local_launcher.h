@@ -62,6 +62,9 @@ struct LocalLaunchOptions {
   std::ostream* progress{nullptr};  ///< where the progress line goes, or null (--quiet)
   bool terminal{false};             ///< progress is a terminal: one line redrawn in place
   const volatile std::sig_atomic_t* interrupts{nullptr};
+  /// Called in the launcher with the run's index once its result.json is written, while the
+  /// other runs go on (e.g. to collect its row then rather than after the last run).
+  std::function<void(std::size_t)> on_recorded;
 };
 
 struct LocalLaunchReport {

@@ -114,9 +114,41 @@ Scenario StudyRunScenario(const StudyScenarios& scenarios, const Study& study,
   return scenario;
 }
 
-ResultsTable CollectResults(const Study& study, const StudyScenarios& scenarios,
-                            const std::vector<StudyRun>& runs,
-                            const std::vector<CheckedRun>& checked, const std::string& root) {
+RunRecord CollectRun(const Study& study, const StudyScenarios& scenarios, const StudyRun& run,
+                     const CheckedRun& checked, const std::string& root, bool verify) {
+  const std::string dir = RunDir(root, run.id);
+  RunRecord record;
+  record.id = run.id;
+  record.scenario = checked.scenario_name;
+  record.seed = std::to_string(checked.seed);
+  for (const std::string& key : VariedColumns(study)) {
+    const auto it = std::find_if(run.varied.begin(), run.varied.end(),
+                                 [&](const auto& kv) { return kv.first == key; });
+    record.varied.push_back(it == run.varied.end() ? std::string() : it->second);
+  }
+  record.line = static_cast<int>(run.index) + 2;
+  const std::optional<RunOutcome> outcome = ReadRunOutcome(dir);
+  if (!outcome) return ErrorRecord(record, "left no result (the run did not finish)");
+  record.wall_s = outcome->wall_s;
+  record.status = outcome->status;
+  record.message = outcome->message;
+  if (outcome->status == RunStatus::kError) return record;
+  std::error_code error;
+  if (verify ? !RunIsComplete(dir, ResolvedYaml(StudyRunScenario(scenarios, study, run)))
+             : !fs::is_regular_file(dir + "/summary.json", error)) {
+    return ErrorRecord(record, "left no result of this study (" + dir +
+                                   " holds another scenario.resolved.yaml, or no summary.json)");
+  }
+  try {
+    record.figures = ReadSummaryJson(dir + "/summary.json").runs.at(0).figures;
+  } catch (const ResultsError& e) {
+    return ErrorRecord(record, e.what());
+  }
+  return record;
+}
+
+ResultsTable AssembleResults(const Study& study, std::vector<RunRecord> records,
+                             const std::string& root) {
   ResultsTable table;
   table.path = root + "/results.csv";
   table.name = study.name;
@@ -124,53 +156,28 @@ ResultsTable CollectResults(const Study& study, const StudyScenarios& scenarios,
   for (const std::string& figure : study.figures) {
     if (figure != "wall_s") table.figure_names.push_back(figure);
   }
-  std::set<std::string> known(table.figure_names.begin(), table.figure_names.end());
-  known.insert("wall_s");
-
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const StudyRun& run = runs[i];
-    const std::string dir = RunDir(root, run.id);
-    RunRecord record;
-    record.id = run.id;
-    record.scenario = checked.at(i).scenario_name;
-    record.seed = std::to_string(checked.at(i).seed);
-    for (const std::string& key : table.varied_keys) {
-      const auto it = std::find_if(run.varied.begin(), run.varied.end(),
-                                   [&](const auto& kv) { return kv.first == key; });
-      record.varied.push_back(it == run.varied.end() ? std::string() : it->second);
-    }
-    record.line = static_cast<int>(i) + 2;
-    const std::optional<RunOutcome> outcome = ReadRunOutcome(dir);
-    if (!outcome) {
-      table.runs.push_back(ErrorRecord(record, "left no result (the run did not finish)"));
-      continue;
-    }
-    record.wall_s = outcome->wall_s;
-    record.status = outcome->status;
-    record.message = outcome->message;
-    if (outcome->status != RunStatus::kError) {
-      if (!RunIsComplete(dir, ResolvedYaml(StudyRunScenario(scenarios, study, run)))) {
-        table.runs.push_back(ErrorRecord(
-            record, "left no result of this study (" + dir +
-                        " holds another scenario.resolved.yaml, or no summary.json)"));
-        continue;
-      }
-      try {
-        const ResultsTable summary = ReadSummaryJson(dir + "/summary.json");
-        record.figures = summary.runs.at(0).figures;
-      } catch (const ResultsError& e) {
-        table.runs.push_back(ErrorRecord(record, e.what()));
-        continue;
-      }
-      if (study.all_figures) {
-        for (const NamedFigure& f : record.figures) {
-          if (known.insert(f.name).second) table.figure_names.push_back(f.name);
-        }
+  if (study.all_figures) {
+    std::set<std::string> known(table.figure_names.begin(), table.figure_names.end());
+    known.insert("wall_s");
+    for (const RunRecord& record : records) {
+      for (const NamedFigure& f : record.figures) {
+        if (known.insert(f.name).second) table.figure_names.push_back(f.name);
       }
     }
-    table.runs.push_back(std::move(record));
   }
+  table.runs = std::move(records);
   return table;
+}
+
+ResultsTable CollectResults(const Study& study, const StudyScenarios& scenarios,
+                            const std::vector<StudyRun>& runs,
+                            const std::vector<CheckedRun>& checked, const std::string& root) {
+  std::vector<RunRecord> records;
+  records.reserve(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    records.push_back(CollectRun(study, scenarios, runs[i], checked.at(i), root));
+  }
+  return AssembleResults(study, std::move(records), root);
 }
 
 std::string ResultsJsonText(const ResultsTable& table) {

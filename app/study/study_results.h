@@ -77,6 +77,15 @@ ResultsTable CollectResults(const Study& study, const StudyScenarios& scenarios,
                             const std::vector<StudyRun>& runs,
                             const std::vector<CheckedRun>& checked, const std::string& root);
 
+/// CollectResults in two steps, so a launcher can collect each run as it ends, while the others
+/// still run. CollectRun: one run's row (figures in its summary's order); with `verify` false the
+/// folder is taken as this study's without comparing its scenario.resolved.yaml (the caller has
+/// just run it there). AssembleResults: the table of the rows, in order, with its columns.
+RunRecord CollectRun(const Study& study, const StudyScenarios& scenarios, const StudyRun& run,
+                     const CheckedRun& checked, const std::string& root, bool verify = true);
+ResultsTable AssembleResults(const Study& study, std::vector<RunRecord> records,
+                             const std::string& root);
+
 /// results.json: {"study": name, "runs": [{"id", "scenario", "seed", "varied": {key: value},
 /// "status", "message", "figures": {name: number | null}, "wall_s"}...]}, ends with a newline.
 std::string ResultsJsonText(const ResultsTable& table);
