@@ -132,6 +132,24 @@ TEST(Sweep, TheShippedSuiteMeetsEveryExpectationThroughTheSweep) {
   for (const RunRecord& run : table.runs) {
     EXPECT_EQ(run.status, RunStatus::kOk) << run.scenario << ": " << run.message;
   }
+  // the default --keep summaries: no log, no plots
+  EXPECT_TRUE(fs::exists(dir + "/suite/runs/0000/summary.json"));
+  EXPECT_TRUE(fs::exists(dir + "/suite/runs/0000/scenario.resolved.yaml"));
+  EXPECT_FALSE(fs::exists(dir + "/suite/runs/0000/log.csv"));
+  EXPECT_FALSE(fs::exists(dir + "/suite/runs/0000/plots"));
+}
+
+TEST(Sweep, KeepAllKeepsEachRunsLogAndPlots) {
+  const std::string dir = testing::TestTempDir();
+  fs::remove_all(dir + "/study");
+  const testing::ChildResult r = RunTeleopBinary(
+      {"sweep", Scenario("free_motion"), "--set", "duration_s=1", "--keep", "all", "--out",
+       dir + "/study", "--quiet"},
+      dir + "/run");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir + "/study/runs/0000/log.csv"));
+  EXPECT_TRUE(fs::exists(dir + "/study/runs/0000/plots/tracking.png"));
+  EXPECT_TRUE(fs::exists(dir + "/study/runs/0000/plots/force.png"));
 }
 
 TEST(Sweep, TheSlurmLauncherWithoutSlurmIsExit3) {
