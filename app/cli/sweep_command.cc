@@ -177,8 +177,9 @@ CLI::App* AddSweepCommand(CLI::App* root, SweepOptions* options) {
       ->check([](const std::string& t) { return SlurmTimeError(t); });
   sweep->add_option("--mem", slurm.mem, "slurm: memory per task, e.g. 2G")
       ->check([](const std::string& m) { return SlurmMemError(m); });
-  sweep->add_option("--cpus-per-task", slurm.cpus_per_task,
-                    "slurm: CPUs per task (its runs at a time)")
+  sweep
+      ->add_option("--cpus-per-task", slurm.cpus_per_task,
+                   "slurm: CPUs per task (its runs at a time)")
       ->check(CLI::Range(1, 4096));
   sweep->add_option("--max-parallel", slurm.max_parallel, "slurm: tasks running at once (%P)")
       ->check(CLI::Range(1, 1000000));
@@ -213,11 +214,11 @@ int RunSweep(const SweepOptions& options, bool terminal, std::ostream& out, std:
     PrintRunTable(study, runs, checked, out);
     return kExitOk;
   }
-  const std::string root = fs::absolute(options.out_dir.empty()
-                                            ? SourceTreeRoot() + "/renders/" + study.name
-                                            : options.out_dir)
-                               .lexically_normal()
-                               .string();
+  const std::string root =
+      fs::absolute(options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + study.name
+                                           : options.out_dir)
+          .lexically_normal()
+          .string();
   const KeepOutputs keep = ParseKeep(options.keep);
   const StudyScenarios scenarios(study);
 
@@ -242,8 +243,8 @@ int RunSweep(const SweepOptions& options, bool terminal, std::ostream& out, std:
     if (options.wait && code != kExitInterrupted) {
       std::error_code error;
       if (!fs::exists(root + "/results.csv", error)) {
-        err << "teleop sweep: the collect job wrote no " << root << "/results.csv (see "
-            << root << "/slurm/logs/)\n";
+        err << "teleop sweep: the collect job wrote no " << root << "/results.csv (see " << root
+            << "/slurm/logs/)\n";
         return kExitDeviceError;
       }
       out << study.name << ": results in " << root << "/results.csv\n";

@@ -34,14 +34,15 @@ const OsMesaApi& LoadOsMesa() {
                         "); rendering needs Debian's libosmesa6 (scripts/setup.sh)");
     }
     OsMesaApi loaded;
-    loaded.create =
-        reinterpret_cast<decltype(&OSMesaCreateContextExt)>(dlsym(library, "OSMesaCreateContextExt"));
+    loaded.create = reinterpret_cast<decltype(&OSMesaCreateContextExt)>(
+        dlsym(library, "OSMesaCreateContextExt"));
     loaded.make_current =
         reinterpret_cast<decltype(&OSMesaMakeCurrent)>(dlsym(library, "OSMesaMakeCurrent"));
     loaded.destroy =
         reinterpret_cast<decltype(&OSMesaDestroyContext)>(dlsym(library, "OSMesaDestroyContext"));
     if (!loaded.create || !loaded.make_current || !loaded.destroy) {
-      throw RenderError(std::string("OSMesa: ") + kOsMesaLibrary + " lacks the OSMesa entry points");
+      throw RenderError(std::string("OSMesa: ") + kOsMesaLibrary +
+                        " lacks the OSMesa entry points");
     }
     return loaded;
   }();
@@ -61,8 +62,6 @@ OsMesaContext::OsMesaContext() : buffer_(kBufferSide * kBufferSide * 4) {
   context_ = context;
 }
 
-OsMesaContext::~OsMesaContext() {
-  LoadOsMesa().destroy(static_cast<OSMesaContext>(context_));
-}
+OsMesaContext::~OsMesaContext() { LoadOsMesa().destroy(static_cast<OSMesaContext>(context_)); }
 
 }  // namespace teleop::app

@@ -49,7 +49,7 @@ std::vector<std::string> PlotFileNames();
 /// or lacks a column, if gnuplot is missing or fails, or if a plot cannot be moved into place;
 /// no "*.partial" file is left behind. `cancelled` (optional) is asked every 20 ms while gnuplot
 /// draws: once it returns true, gnuplot is stopped and PlotsCancelled thrown, leaving no new plot.
-void WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
-                const PlotSpec& spec, const std::function<bool()>& cancelled = {});
+void WritePlots(const std::string& log_csv_path, const std::string& plots_dir, const PlotSpec& spec,
+                const std::function<bool()>& cancelled = {});
 
 }  // namespace teleop::app

@@ -60,8 +60,7 @@ RunOutcome OutcomeOf(const std::string& id, const JobEnd& end) {
   outcome.exit_code = end.signal != 0 ? kExitDeviceError : end.exit_code;
   if (end.signal != 0) {
     outcome.status = RunStatus::kError;
-    outcome.message =
-        DescribeAbnormalEnd(end) + (end.message.empty() ? "" : ": " + end.message);
+    outcome.message = DescribeAbnormalEnd(end) + (end.message.empty() ? "" : ": " + end.message);
   } else if (end.exit_code == kExitOk) {
     outcome.status = RunStatus::kOk;
     outcome.message.clear();
@@ -82,7 +81,10 @@ RunOutcome OutcomeOf(const std::string& id, const JobEnd& end) {
 class ProgressLine {
  public:
   ProgressLine(const LocalLaunchOptions& options, std::size_t total)
-      : out_(options.progress), terminal_(options.terminal), label_(options.label), total_(total),
+      : out_(options.progress),
+        terminal_(options.terminal),
+        label_(options.label),
+        total_(total),
         start_(Clock::now()) {}
 
   void Record(const RunOutcome& outcome) {
@@ -110,8 +112,8 @@ class ProgressLine {
   void Draw() {
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     std::string line = label_ + ": " + std::to_string(done_) + "/" + std::to_string(total_) +
-                       " runs, " + std::to_string(failed_) + " failed, " +
-                       std::to_string(errors_) + (errors_ == 1 ? " error" : " errors");
+                       " runs, " + std::to_string(failed_) + " failed, " + std::to_string(errors_) +
+                       (errors_ == 1 ? " error" : " errors");
     if (done_ < total_) {
       line += ", ETA " + Duration(elapsed / done_ * (total_ - done_));
     } else {

@@ -165,11 +165,10 @@ SlurmPlan PlanSlurm(const SlurmSubmission& s) {
         << (s.spec.max_parallel > 0 ? "%" + std::to_string(s.spec.max_parallel) : "") << "\n"
         << "#SBATCH --cpus-per-task=" << cpus << "\n"
         << "#SBATCH --output=" << logs << "/task-%A_%a.out\n"
-        << CommonDirectives(s.spec)
-        << "# Written by teleop sweep --launcher slurm for study " << s.study_name << ": task i of "
-        << tasks << " runs shard i/" << tasks << " of its " << s.run_count << " runs ("
-        << plan.runs_per_task << " at most) and records each, failed or not, in " << s.root
-        << "/runs/.\n"
+        << CommonDirectives(s.spec) << "# Written by teleop sweep --launcher slurm for study "
+        << s.study_name << ": task i of " << tasks << " runs shard i/" << tasks << " of its "
+        << s.run_count << " runs (" << plan.runs_per_task
+        << " at most) and records each, failed or not, in " << s.root << "/runs/.\n"
         << "exec " << Command(sweep) << " --shard \"${SLURM_ARRAY_TASK_ID}/" << tasks
         << "\" --jobs " << cpus;
   for (const std::string& a : s.task_args) array << " " << ShellQuote(a);
@@ -181,8 +180,8 @@ SlurmPlan PlanSlurm(const SlurmSubmission& s) {
           << "#SBATCH --job-name=" << ShellQuote("teleop-" + s.study_name + "-collect") << "\n"
           << "#SBATCH --cpus-per-task=1\n"
           << "#SBATCH --output=" << logs << "/collect-%j.out\n"
-          << CommonDirectives(s.spec)
-          << "# Written by teleop sweep --launcher slurm for study " << s.study_name
+          << CommonDirectives(s.spec) << "# Written by teleop sweep --launcher slurm for study "
+          << s.study_name
           << ": after every task of the array has ended (afterany), merges the runs' records into\n"
           << "# results.csv and results.json and draws the plots; exits as a local study would.\n"
           << "exec " << Command(sweep) << " --collect\n";

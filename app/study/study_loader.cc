@@ -499,8 +499,7 @@ Study LoadStudy(const std::string& path) {
   const std::vector<std::pair<const char*, void (*)(const YAML::Node&, const std::string&, Study*)>>
       blocks = {{"scenarios", ReadScenarios}, {"grid", ReadGrid},   {"list", ReadList},
                 {"random", ReadRandom},       {"seeds", ReadSeeds}, {"figures", ReadFigures},
-                {"plot", ReadPlots},          {"slurm", ReadSlurm},
-                {"set", ReadSet}};
+                {"plot", ReadPlots},          {"slurm", ReadSlurm}, {"set", ReadSet}};
   for (const auto& block : blocks) top.Skip(block.first);
   top.Skip("expect");
   top.Bool("scenario_expect", &study.scenario_expect);

@@ -63,8 +63,7 @@ bool RunIsComplete(const std::string& run_dir, const std::string& resolved_yaml)
 
 /// The scenario a study's run runs: the run's scenario with the study's expect appended to its
 /// own (so summary.json judges both), or replacing it with `scenario_expect: false`.
-Scenario StudyRunScenario(const StudyScenarios& scenarios, const Study& study,
-                          const StudyRun& run);
+Scenario StudyRunScenario(const StudyScenarios& scenarios, const Study& study, const StudyRun& run);
 
 /// The table of `runs` (a subset of the study's, in order) from their folders under `root`: each
 /// run's result.json and, if ok or failed, its summary.json's figures. A run with no result.json,

@@ -1,8 +1,6 @@
 // The local launcher with stand-in runs (a function per run, in a real worker process): every run
 // is recorded however it ends, a crash takes nothing else with it, --resume redoes only what is
 // not complete, the collect step reports what left no result. And the Slurm launcher's plan.
-#include "app/study/local_launcher.h"
-
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -13,6 +11,7 @@
 #include "app/model/source_tree.h"
 #include "app/report/atomic_file.h"
 #include "app/scenario/scenario_loader.h"
+#include "app/study/local_launcher.h"
 #include "app/study/slurm_launcher.h"
 #include "app/study/study_loader.h"
 #include "app/study/study_results.h"
@@ -23,17 +22,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadWholeFile;
 
 /// A study of four box_press runs over the coupling stiffness, loaded and checked.
 struct FourRuns {
-  FourRuns() : study(MakeStudy()), runs(ExpandStudy(study)), checked(CheckStudyRuns(study, runs)),
-               scenarios(study) {}
+  FourRuns()
+      : study(MakeStudy()),
+        runs(ExpandStudy(study)),
+        checked(CheckStudyRuns(study, runs)),
+        scenarios(study) {}
   static Study MakeStudy() {
     Study s = SuiteStudy({SourceTreeRoot() + "/scenarios/box_press.yaml"});
     AddGridOption("haptics.stiffness_n_per_m=100,200,300,400", &s);
@@ -44,9 +41,10 @@ struct FourRuns {
     CreateDirectories(dir);
     WriteFileAtomically(dir + "/scenario.resolved.yaml",
                         ResolvedYaml(StudyRunScenario(scenarios, study, run)));
-    WriteFileAtomically(dir + "/summary.json", "{\"scenario\": \"box_press\", \"feedback\": "
-                                               "{\"max_force_n\": " +
-                                                   std::to_string(force) + "}}\n");
+    WriteFileAtomically(dir + "/summary.json",
+                        "{\"scenario\": \"box_press\", \"feedback\": "
+                        "{\"max_force_n\": " +
+                            std::to_string(force) + "}}\n");
   }
   Study study;
   std::vector<StudyRun> runs;
@@ -117,7 +115,8 @@ TEST(StudyLauncher, EveryRunIsRecordedHoweverItEnds) {
   const ResultsTable back = ReadResultsCsv(root + "/results.csv");
   ASSERT_EQ(back.runs.size(), 4u);
   EXPECT_EQ(back.runs[2].status, RunStatus::kFailed);
-  EXPECT_NE(Slurp(root + "/results.json").find("\"status\": \"failed\""), std::string::npos);
+  EXPECT_NE(ReadWholeFile(root + "/results.json").find("\"status\": \"failed\""),
+            std::string::npos);
 }
 
 TEST(StudyLauncher, ResumeRedoesOnlyWhatIsNotComplete) {
@@ -145,10 +144,10 @@ TEST(StudyLauncher, ResumeRedoesOnlyWhatIsNotComplete) {
   const LocalLaunchReport report = LaunchLocally(f.runs, run, options);
   EXPECT_EQ(report.skipped, 1u);
   EXPECT_EQ(report.ran, 3u);
-  EXPECT_EQ(Slurp(root + "/ran_0000"), "x");
-  EXPECT_EQ(Slurp(root + "/ran_0001"), "xx");
-  EXPECT_EQ(Slurp(root + "/ran_0002"), "xx");
-  EXPECT_EQ(Slurp(root + "/ran_0003"), "xx");
+  EXPECT_EQ(ReadWholeFile(root + "/ran_0000"), "x");
+  EXPECT_EQ(ReadWholeFile(root + "/ran_0001"), "xx");
+  EXPECT_EQ(ReadWholeFile(root + "/ran_0002"), "xx");
+  EXPECT_EQ(ReadWholeFile(root + "/ran_0003"), "xx");
   EXPECT_EQ(ResultsExitCode(CollectResults(f.study, f.scenarios, f.runs, f.checked, root)), 0);
 }
 

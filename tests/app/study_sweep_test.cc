@@ -59,8 +59,8 @@ TEST(SweepCommand, ASuiteIsItsScenariosAsTheyAre) {
 }
 
 TEST(SweepCommand, StudiesRefuseTheRealArmAndLiveStyluses) {
-  testing::CliResult r = RunTeleop({"sweep", Scenario("box_press"), "--set",
-                                    "robot.backend=hardware", "--dry-run"});
+  testing::CliResult r =
+      RunTeleop({"sweep", Scenario("box_press"), "--set", "robot.backend=hardware", "--dry-run"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("robot.backend: hardware; a study runs in the simulation"),
             std::string::npos)

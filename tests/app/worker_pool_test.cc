@@ -57,8 +57,7 @@ TEST(WorkerPool, AJobThatCrashesEndsOnlyItself) {
   ASSERT_EQ(ends.size(), 3u);
   EXPECT_EQ(ends.at(0).signal, SIGSEGV);
   EXPECT_EQ(ends.at(0).message, "");  // a message is sent when the job returns, and it never did
-  EXPECT_EQ(DescribeAbnormalEnd(ends.at(0)),
-            "crashed: killed by signal 11 (Segmentation fault)");
+  EXPECT_EQ(DescribeAbnormalEnd(ends.at(0)), "crashed: killed by signal 11 (Segmentation fault)");
   EXPECT_EQ(ends.at(1).signal, SIGABRT);
   EXPECT_EQ(ends.at(2).exit_code, 0);
   EXPECT_EQ(ends.at(2).message, "fine");

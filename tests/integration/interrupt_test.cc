@@ -25,12 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadWholeFile;
 
 pid_t Spawn(const std::vector<std::string>& args, const std::string& dir) {
   return testing::SpawnTeleop(args, dir);
@@ -66,7 +61,7 @@ void ExpectAnInterruptedResult(const std::string& out, double duration_s) {
     EXPECT_TRUE(fs::exists(out + "/" + file)) << file;
   }
   ExpectNoPartialFile(out);
-  const std::string summary = Slurp(out + "/summary.json");
+  const std::string summary = ReadWholeFile(out + "/summary.json");
   EXPECT_NE(summary.find("\"interrupted\": true"), std::string::npos) << summary;
   const double ticks = Number(summary, "ticks");
   EXPECT_GT(ticks, 10.0);
@@ -83,11 +78,11 @@ TEST(InterruptTest, SigintStopsASimulatedRunAndKeepsWhatRan) {
   const pid_t pid = Spawn({"run", SourceTreeRoot() + "/scenarios/box_press.yaml", "--out", out,
                            "--quiet", "--no-plots", "--set", "duration_s=600"},
                           dir);
-  ASSERT_TRUE(WaitForLog(out, 200000)) << Slurp(dir + "/stderr");
+  ASSERT_TRUE(WaitForLog(out, 200000)) << ReadWholeFile(dir + "/stderr");
   kill(pid, SIGINT);
-  EXPECT_EQ(WaitForExit(pid), 130) << Slurp(dir + "/stderr");
+  EXPECT_EQ(WaitForExit(pid), 130) << ReadWholeFile(dir + "/stderr");
   ExpectAnInterruptedResult(out, 600.0);
-  EXPECT_NE(Slurp(dir + "/stdout").find("interrupted after"), std::string::npos);
+  EXPECT_NE(ReadWholeFile(dir + "/stdout").find("interrupted after"), std::string::npos);
 }
 
 TEST(InterruptTest, AnEarlierResultStaysUntilTheNewOneIsCommitted) {
@@ -99,12 +94,12 @@ TEST(InterruptTest, AnEarlierResultStaysUntilTheNewOneIsCommitted) {
                 {"run", scenario, "--out", out, "--quiet", "--no-plots", "--set", "duration_s=0.5"},
                 dir)),
             0);
-  const std::string earlier = Slurp(out + "/summary.json");
+  const std::string earlier = ReadWholeFile(out + "/summary.json");
   const pid_t pid =
       Spawn({"run", scenario, "--out", out, "--quiet", "--set", "duration_s=600"}, dir);
   ASSERT_TRUE(WaitForLog(out, 200000));
   // while the new run goes on, the earlier result is still there, whole
-  EXPECT_EQ(Slurp(out + "/summary.json"), earlier);
+  EXPECT_EQ(ReadWholeFile(out + "/summary.json"), earlier);
   // a second signal while the plots are drawn drops them (the log of ~20 s of ticks takes gnuplot
   // a while to read)
   ASSERT_TRUE(WaitForLog(out, 8000000));
@@ -116,10 +111,10 @@ TEST(InterruptTest, AnEarlierResultStaysUntilTheNewOneIsCommitted) {
   }
   EXPECT_TRUE(fs::exists(out + "/plots/force.png.partial"));
   kill(pid, SIGTERM);
-  EXPECT_EQ(WaitForExit(pid), 130) << Slurp(dir + "/stderr");
+  EXPECT_EQ(WaitForExit(pid), 130) << ReadWholeFile(dir + "/stderr");
   ExpectAnInterruptedResult(out, 600.0);
   EXPECT_FALSE(fs::exists(out + "/plots/force.png"));
-  EXPECT_NE(Slurp(out + "/summary.json"), earlier);
+  EXPECT_NE(ReadWholeFile(out + "/summary.json"), earlier);
 }
 
 TEST(InterruptTest, SigtermOnTheRealArmHoldsItWithTorqueOn) {
@@ -144,7 +139,7 @@ ik: {k_t_per_s: 20, k_r_per_s: 20}
   const pid_t pid = Spawn({"run", scenario, "--out", out, "--quiet", "--no-plots", "--backend",
                            "hardware", "--set", "robot.port=" + emulator.port()},
                           dir);
-  ASSERT_TRUE(WaitForLog(out, 100000)) << Slurp(dir + "/stderr");
+  ASSERT_TRUE(WaitForLog(out, 100000)) << ReadWholeFile(dir + "/stderr");
   const int kArmIds[] = {1, 2, 4, 6, 7, 8};
   // the run commands motion the arm has not made
   int differing = 0;
@@ -154,7 +149,7 @@ ik: {k_t_per_s: 20, k_r_per_s: 20}
   }
   EXPECT_GT(differing, 0);
   kill(pid, SIGTERM);
-  EXPECT_EQ(WaitForExit(pid), 130) << Slurp(dir + "/stderr");
+  EXPECT_EQ(WaitForExit(pid), 130) << ReadWholeFile(dir + "/stderr");
   emulator.Settle();
   for (int id : kArmIds) {
     EXPECT_EQ(static_cast<std::int32_t>(emulator.Register(id, app::kDxlGoalPosition)),

@@ -67,9 +67,12 @@ TEST(Sweep, CtrlCKeepsTheFinishedRunsAndResumeDoesTheRest) {
   const std::string dir = testing::TestTempDir();
   const std::string out = dir + "/study";
   fs::remove_all(out);
-  const std::vector<std::string> args = {"sweep",  Scenario("free_motion"), "--seeds", "6",
-                                         "--set",  "duration_s=3",          "--jobs",  "1",
-                                         "--out",  out,                     "--quiet"};
+  const std::vector<std::string> args = {"sweep",   Scenario("free_motion"),
+                                         "--seeds", "6",
+                                         "--set",   "duration_s=3",
+                                         "--jobs",  "1",
+                                         "--out",   out,
+                                         "--quiet"};
   const pid_t pid = testing::SpawnTeleop(args, dir + "/first");
   // the first run's record: then the launcher alone gets the signal (as from kill or scancel)
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -142,10 +145,10 @@ TEST(Sweep, TheShippedSuiteMeetsEveryExpectationThroughTheSweep) {
 TEST(Sweep, KeepAllKeepsEachRunsLogAndPlots) {
   const std::string dir = testing::TestTempDir();
   fs::remove_all(dir + "/study");
-  const testing::ChildResult r = RunTeleopBinary(
-      {"sweep", Scenario("free_motion"), "--set", "duration_s=1", "--keep", "all", "--out",
-       dir + "/study", "--quiet"},
-      dir + "/run");
+  const testing::ChildResult r =
+      RunTeleopBinary({"sweep", Scenario("free_motion"), "--set", "duration_s=1", "--keep", "all",
+                       "--out", dir + "/study", "--quiet"},
+                      dir + "/run");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir + "/study/runs/0000/log.csv"));
   EXPECT_TRUE(fs::exists(dir + "/study/runs/0000/plots/tracking.png"));

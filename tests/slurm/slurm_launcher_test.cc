@@ -24,16 +24,17 @@ TEST(SlurmSweep, AStudyOnTheClusterGivesTheLocalLaunchersFigures) {
   const std::string dir = testing::TestTempDir();
   fs::remove_all(dir + "/local");
   fs::remove_all(dir + "/slurm");
-  const std::string study = testing::WriteTempFile(
-      "coupling.yaml",
-      "name: coupling\n"
-      "scenarios: " + SourceTreeRoot() + "/scenarios/box_press.yaml\n"
-      "grid:\n"
-      "  haptics.stiffness_n_per_m: [300, 600]\n"
-      "  faults.latency_s: [0, 0.03, 0.06]\n"
-      "slurm:\n"
-      "  runs_per_task: 2\n"
-      "  max_parallel: 2\n");
+  const std::string study = testing::WriteTempFile("coupling.yaml",
+                                                   "name: coupling\n"
+                                                   "scenarios: " +
+                                                       SourceTreeRoot() +
+                                                       "/scenarios/box_press.yaml\n"
+                                                       "grid:\n"
+                                                       "  haptics.stiffness_n_per_m: [300, 600]\n"
+                                                       "  faults.latency_s: [0, 0.03, 0.06]\n"
+                                                       "slurm:\n"
+                                                       "  runs_per_task: 2\n"
+                                                       "  max_parallel: 2\n");
   const std::vector<std::string> common = {"sweep", study, "--set", "duration_s=3", "--quiet"};
 
   std::vector<std::string> local = common;

@@ -8,10 +8,10 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "tests/support/temp_file.h"
 
 namespace teleop::testing {
 
@@ -51,13 +51,6 @@ struct ChildResult {
   int code;
   std::string out, err;
 };
-
-inline std::string ReadWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Runs `teleop args...` to its end.
 inline ChildResult RunTeleopBinary(const std::vector<std::string>& args, const std::string& dir,

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace teleop::testing {
@@ -28,6 +29,14 @@ inline std::string WriteTempFile(const std::string& name, const std::string& tex
   const std::string path = TestTempDir() + "/" + name;
   std::ofstream(path, std::ios::binary) << text;
   return path;
+}
+
+/// The whole file at `path` ("" if it cannot be read).
+inline std::string ReadWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace teleop::testing
