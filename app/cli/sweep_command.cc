@@ -151,13 +151,14 @@ CLI::App* AddSweepCommand(CLI::App* root, SweepOptions* options) {
                    "scenario.resolved.yaml), logs (and log.csv), all (and its plots and video)")
       ->check(CLI::IsMember({"summaries", "logs", "all"}));
   sweep
-      ->add_option("--launcher", options->launcher,
-                   "local (default: worker processes on this machine) or slurm (a job array and "
-                   "a collect job)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, LauncherKind>{{"local", LauncherKind::kLocal},
-                                              {"slurm", LauncherKind::kSlurm}},
-          CLI::ignore_case));
+      ->add_option_function<std::string>(
+          "--launcher",
+          [options](const std::string& name) {
+            options->launcher = name == "slurm" ? LauncherKind::kSlurm : LauncherKind::kLocal;
+          },
+          "local (default: worker processes on this machine) or slurm (a job array and a "
+          "collect job)")
+      ->check(CLI::IsMember({"local", "slurm"}));
   sweep->add_flag("--dry-run", options->dry_run,
                   "check and print the runs, run nothing (slurm: write the batch scripts and "
                   "print the sbatch lines)");
