@@ -290,7 +290,11 @@ start_cluster() {
     unmunge -S "$m/munge.socket" > /dev/null 2>> "$m/munged.log" ||
     fail "munge -n | unmunge failed through $m/munge.socket" "$m/munged.log"
 
-  # this host, as slurmd sees it
+  # this host, as slurmd sees it: through sysfs (hwloc's CPU topology) and, even with
+  # proctrack/linuxproc and task/none, the cgroup filesystem, which every machine and container
+  # mounts but a bare chroot does not
+  [ -d /sys/devices/system/cpu ] && [ -n "$(ls -A /sys/fs/cgroup 2>/dev/null)" ] ||
+    fail "slurmd needs /sys and /sys/fs/cgroup mounted (in a chroot: mount --rbind /sys <root>/sys)"
   local hw node cpus mem
   hw=$(slurmd -C 2>&1 | head -n1) || fail "slurmd -C failed: $hw"
   node=$(sed -n 's/.*NodeName=\([^ ]*\).*/\1/p' <<<"$hw")
