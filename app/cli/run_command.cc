@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "app/cli/cli.h"
+#include "app/cli/path_option_check.h"
 #include "app/cli/report_exception.h"
 #include "app/run/interrupt.h"
 #include "app/run/scenario_inputs_check.h"
@@ -38,11 +39,6 @@ std::string Format(double value) {
   return text;
 }
 
-/// CLI11 check: a path option given as "" would silently mean "the default".
-std::string NotEmpty(const std::string& value) {
-  return value.empty() ? "expected a path, got an empty string" : "";
-}
-
 }  // namespace
 
 CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
@@ -54,7 +50,7 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
   run->add_option("--out", options->out_dir,
                   "output directory (default renders/<name>); with several scenarios each goes "
                   "to DIR/<name>/")
-      ->check(NotEmpty);
+      ->check(NotEmptyPath);
   run->add_option("--backend", options->backend,
                   "sim or hardware (overrides robot.backend); hardware runs on the wall clock "
                   "and cannot --render")
@@ -74,7 +70,7 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
   run->add_option("--record-trace", options->record_trace,
                   "also write the stylus samples as a trace CSV (t, x, y, z, clutch, button2); "
                   "one scenario only")
-      ->check(NotEmpty);
+      ->check(NotEmptyPath);
   return run;
 }
 

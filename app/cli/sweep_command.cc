@@ -1,11 +1,10 @@
 #include "app/cli/sweep_command.h"
 
-#include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <optional>
 
+#include "app/cli/path_option_check.h"
 #include "app/model/source_tree.h"
 #include "app/report/atomic_file.h"
 #include "app/report/gnuplot.h"
@@ -23,10 +22,6 @@ namespace teleop::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string NotEmpty(const std::string& value) {
-  return value.empty() ? "expected a path, got an empty string" : "";
-}
 
 KeepOutputs ParseKeep(const std::string& text) {
   if (text == "logs") return KeepOutputs::kLogs;
@@ -144,7 +139,7 @@ CLI::App* AddSweepCommand(CLI::App* root, SweepOptions* options) {
   sweep->add_option("--jobs", options->jobs, "runs at a time (default: this machine's CPUs)")
       ->check(CLI::Range(1, 4096));
   sweep->add_option("--out", options->out_dir, "results folder (default renders/<study>)")
-      ->check(NotEmpty);
+      ->check(NotEmptyPath);
   sweep
       ->add_option("--keep", options->keep,
                    "what each run keeps in runs/<id>/: summaries (default: summary.json and "
