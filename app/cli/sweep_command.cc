@@ -1,6 +1,5 @@
 #include "app/cli/sweep_command.h"
 
-
 #include <filesystem>
 #include <optional>
 
