@@ -389,6 +389,19 @@ std::string FormatBound(double bound) { return HasBound(bound) ? Format(bound) :
 
 }  // namespace
 
+std::string FailedExpectationsMessage(const RunResult& result) {
+  std::string message;
+  for (const ExpectationResult& e : result.expectations) {
+    if (e.ok) continue;
+    if (!message.empty()) message += "; ";
+    message += e.expectation.metric + " = " +
+               (std::isfinite(e.value) ? Format(e.value) : std::string("not measured"));
+    if (e.reason == "below min") message += " (below min " + Format(e.expectation.min) + ")";
+    if (e.reason == "above max") message += " (above max " + Format(e.expectation.max) + ")";
+  }
+  return message;
+}
+
 void PrintRunResult(const Scenario& scenario, const RunResult& result, std::ostream& out) {
   const double ticks = FigureValue(result.figures, "ticks");
   if (result.interrupted) {

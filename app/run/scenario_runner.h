@@ -86,6 +86,10 @@ RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
 /// failed (RobotBackend::DescribeFailure, e.g. the port and the servo ID).
 RunResult RunScenario(const Scenario& scenario, const RunOptions& options);
 
+/// The expectations `result` failed, one clause each joined by "; ":
+/// "feedback.max_force_n = 0 (below min 0.5); contact.first_contact_s = not measured".
+std::string FailedExpectationsMessage(const RunResult& result);
+
 /// What `teleop run` prints after a run: the headline, an interruption, the warnings and one line
 /// per expectation ("not measured" for a figure that does not apply, null for an absent bound).
 void PrintRunResult(const Scenario& scenario, const RunResult& result, std::ostream& out);

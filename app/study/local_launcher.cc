@@ -20,12 +20,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string Format(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.6g", value);
-  return text;
-}
-
 /// "1:05" or "1:02:05".
 std::string Duration(double seconds) {
   const long s = std::lround(std::max(0.0, seconds));
@@ -36,20 +30,6 @@ std::string Duration(double seconds) {
     std::snprintf(text, sizeof(text), "%ld:%02ld", s / 60, s % 60);
   }
   return text;
-}
-
-/// What failed, one clause per expectation: "feedback.max_force_n = 0 (below min 0.5)".
-std::string FailedExpectations(const RunResult& result) {
-  std::string message;
-  for (const ExpectationResult& e : result.expectations) {
-    if (e.ok) continue;
-    if (!message.empty()) message += "; ";
-    message += e.expectation.metric + " = " +
-               (std::isfinite(e.value) ? Format(e.value) : std::string("not measured"));
-    if (e.reason == "below min") message += " (below min " + Format(e.expectation.min) + ")";
-    if (e.reason == "above max") message += " (above max " + Format(e.expectation.max) + ")";
-  }
-  return message;
 }
 
 RunOutcome OutcomeOf(const std::string& id, const JobEnd& end) {
@@ -191,7 +171,7 @@ StudyRunFunction TeleopStudyRun(const Study& study, const StudyScenarios& scenar
       const RunResult result = RunScenario(scenario, options);
       if (result.interrupted) return kExitInterrupted;
       if (result.all_expectations_met) return kExitOk;
-      *message = FailedExpectations(result);
+      *message = FailedExpectationsMessage(result);
       return kExitExpectationFailed;
     } catch (...) {
       std::ostringstream err;
