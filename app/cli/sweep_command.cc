@@ -167,7 +167,8 @@ CLI::App* AddSweepCommand(CLI::App* root, SweepOptions* options) {
   sweep->add_flag("--quiet", options->quiet, "no progress line");
   SlurmSpec& slurm = options->slurm;
   slurm.runs_per_task = 0;  // 0: not given
-  sweep->add_option("--partition", slurm.partition, "slurm: partition (over the study's)");
+  sweep->add_option("--partition", slurm.partition, "slurm: partition (over the study's)")
+      ->check([](const std::string& p) { return SlurmPartitionError(p); });
   sweep->add_option("--time", slurm.time, "slurm: time limit per task, e.g. 30 or 1:00:00")
       ->check([](const std::string& t) { return SlurmTimeError(t); });
   sweep->add_option("--mem", slurm.mem, "slurm: memory per task, e.g. 2G")
@@ -183,6 +184,7 @@ CLI::App* AddSweepCommand(CLI::App* root, SweepOptions* options) {
   sweep
       ->add_option("--sbatch", slurm.extra_sbatch,
                    "slurm: a further #SBATCH option, e.g. --sbatch=--qos=short (repeatable)")
+      ->check([](const std::string& o) { return SbatchOptionError(o); })
       ->allow_extra_args(false);
   sweep->add_flag("--wait", options->wait,
                   "slurm: block until the collect job has ended, exit as a local study would");
@@ -195,11 +197,6 @@ int RunSweep(const SweepOptions& options, bool terminal, std::ostream& out, std:
   }
   if (options.launcher == LauncherKind::kSlurm && (!options.shard.empty() || options.collect)) {
     throw StudyError("--launcher slurm submits the study; --shard and --collect are its tasks'");
-  }
-  for (const std::string& extra : options.slurm.extra_sbatch) {
-    if (extra.rfind("-", 0) != 0 || extra.find('\n') != std::string::npos) {
-      throw StudyError("--sbatch " + extra + ": expected an sbatch option, e.g. --qos=short");
-    }
   }
   const Shard shard = options.shard.empty() ? Shard{} : ParseShard(options.shard);
   const Study study = LoadSweepStudy(options);

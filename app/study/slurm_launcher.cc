@@ -92,7 +92,9 @@ std::string JobId(const std::string& output) {
   return id;
 }
 
-std::string Submit(const std::vector<std::string>& argv) {
+/// Runs `sbatch ...` and returns its job id; with `wait` (sbatch --wait) also *exit_code, the
+/// job's. Throws DeviceIoError if sbatch is missing or prints no job id.
+std::string Submit(const std::vector<std::string>& argv, int* exit_code = nullptr) {
   const ProgramResult r = RunProgram(argv);
   if (!r.started) {
     throw DeviceIoError(
@@ -101,10 +103,12 @@ std::string Submit(const std::vector<std::string>& argv) {
         "cluster");
   }
   const std::string id = JobId(r.output);
-  if (r.exit_code != 0 || id.empty()) {
+  // sbatch --wait exits with the job's code, so only a missing job id means it was refused
+  if (id.empty() || (exit_code == nullptr && r.exit_code != 0)) {
     throw DeviceIoError("--launcher slurm: `" + Command(argv) + "` failed (exit " +
                         std::to_string(r.exit_code) + "): " + Trimmed(r.output));
   }
+  if (exit_code != nullptr) *exit_code = r.exit_code;
   return id;
 }
 
@@ -125,6 +129,16 @@ std::string SlurmMemError(const std::string& text) {
   // sbatch(1), --mem: "size[units]", units K, M, G or T (default megabytes)
   if (std::regex_match(text, std::regex("[0-9]+[KMGT]?"))) return "";
   return "expected a memory size such as 2G or 500M, got '" + text + "'";
+}
+
+std::string SlurmPartitionError(const std::string& text) {
+  if (!text.empty() && text.find_first_of(" \t\n") == std::string::npos) return "";
+  return "expected a partition name (no spaces), got '" + text + "'";
+}
+
+std::string SbatchOptionError(const std::string& text) {
+  if (text.rfind("-", 0) == 0 && text.find('\n') == std::string::npos) return "";
+  return "expected an sbatch option on one line, e.g. \"--qos=short\"";
 }
 
 std::string ShellQuote(const std::string& text) {
@@ -231,15 +245,10 @@ int SubmitToSlurm(const SlurmPlan& plan, bool dry_run, bool wait, std::ostream& 
     return kExitOk;
   }
   out << "slurm: waiting for the collect job\n" << std::flush;
-  const ProgramResult r = RunProgram(collect);
-  if (!r.started) Submit(collect);  // throws: sbatch vanished
-  const std::string collect_id = JobId(r.output);
-  if (collect_id.empty()) {
-    throw DeviceIoError("--launcher slurm: `" + Command(collect) + "` failed (exit " +
-                        std::to_string(r.exit_code) + "): " + Trimmed(r.output));
-  }
-  out << "slurm: collect job " << collect_id << " ended with exit code " << r.exit_code << "\n";
-  return r.exit_code;
+  int code = 0;
+  const std::string collect_id = Submit(collect, &code);
+  out << "slurm: collect job " << collect_id << " ended with exit code " << code << "\n";
+  return code;
 }
 
 }  // namespace teleop::app

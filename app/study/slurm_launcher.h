@@ -37,6 +37,11 @@ std::string SlurmTimeError(const std::string& text);
 /// expected.
 std::string SlurmMemError(const std::string& text);
 
+/// "" if `text` is a partition name (sbatch --partition: no spaces), else what was expected.
+std::string SlurmPartitionError(const std::string& text);
+/// "" if `text` is one sbatch option on one line ("--qos=short"), else what was expected.
+std::string SbatchOptionError(const std::string& text);
+
 /// What a submission needs besides the study.
 struct SlurmSubmission {
   std::string study_name;

@@ -388,8 +388,10 @@ void ReadSlurm(const YAML::Node& node, const std::string& file, Study* study) {
   reader.Integer("runs_per_task", &s.runs_per_task, 1, 1000000);
   reader.Skip("extra_sbatch");
   reader.RejectUnknownKeys();
-  if (s.partition.find_first_of(" \t\n") != std::string::npos) {
-    reader.Fail("partition", "expected a partition name (no spaces)");
+  if (reader.Has("partition")) {
+    if (const std::string error = SlurmPartitionError(s.partition); !error.empty()) {
+      reader.Fail("partition", error);
+    }
   }
   if (reader.Has("time")) {
     if (const std::string error = SlurmTimeError(s.time); !error.empty()) {
@@ -402,11 +404,9 @@ void ReadSlurm(const YAML::Node& node, const std::string& file, Study* study) {
   if (const YAML::Node extra = node["extra_sbatch"]) {
     if (!extra.IsSequence()) Fail(file, extra, "slurm.extra_sbatch", "expected a list of strings");
     for (const auto& item : extra) {
-      if (!item.IsScalar() || item.Scalar().rfind("-", 0) != 0 ||
-          item.Scalar().find('\n') != std::string::npos) {
-        Fail(file, item, "slurm.extra_sbatch",
-             "expected an sbatch option on one line, e.g. \"--qos=short\"");
-      }
+      const std::string error =
+          item.IsScalar() ? SbatchOptionError(item.Scalar()) : SbatchOptionError("");
+      if (!error.empty()) Fail(file, item, "slurm.extra_sbatch", error);
       s.extra_sbatch.push_back(item.Scalar());
     }
   }

@@ -83,6 +83,13 @@ TEST(SweepCommand, BadLauncherOptionsAreExit2) {
   EXPECT_NE(r.err.find("expected a Slurm time limit"), std::string::npos) << r.err;
   r = RunTeleop({"sweep", Scenario("box_press"), "--shard", "0/2", "--collect"});
   EXPECT_EQ(r.code, 2);
+  r = RunTeleop({"sweep", Scenario("box_press"), "--launcher", "slurm", "--partition", "a b"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("expected a partition name (no spaces), got 'a b'"), std::string::npos)
+      << r.err;
+  r = RunTeleop({"sweep", Scenario("box_press"), "--launcher", "slurm", "--sbatch=qos=short"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("expected an sbatch option on one line"), std::string::npos) << r.err;
 }
 
 TEST(SweepCommand, BadInputIsExit2BeforeAnythingRuns) {
