@@ -50,6 +50,9 @@ add_library(teleop_app STATIC
   report/gnuplot.cc
   report/plots.cc
   report/udp_telemetry.cc
+  # the decorations the video and the live window share: mjv_ geoms only, no OpenGL, so every
+  # build has them (and their test)
+  render/scene_decorations.cc
   run/interaction_metrics.cc
   run/run_metrics.cc
   run/scenario_inputs_check.cc

@@ -1,6 +1,5 @@
 #include "app/render/offscreen_recorder.h"
 
-#include <algorithm>
 #include <cstdio>
 #include <cstring>
 
@@ -8,8 +7,6 @@ namespace teleop::app {
 namespace {
 
 constexpr int kMaxGeoms = 2000;
-constexpr double kArrowMetresPerNewton = 0.015;
-constexpr double kArrowMaxLength = 0.3;
 
 }  // namespace
 
@@ -66,33 +63,6 @@ OffscreenRecorder::~OffscreenRecorder() {
   mjv_freeScene(&scene_);
 }
 
-void OffscreenRecorder::AddDecorations(const FrameDecorations& d) {
-  auto add = [this]() -> mjvGeom* {
-    return scene_.ngeom < scene_.maxgeom ? &scene_.geoms[scene_.ngeom++] : nullptr;
-  };
-  if (d.show_target) {
-    if (mjvGeom* g = add()) {
-      const mjtNum size[3] = {0.012, 0, 0};
-      const mjtNum pos[3] = {d.p_target_B.x(), d.p_target_B.y(), d.p_target_B.z()};
-      const float rgba[4] = {0.2f, 0.6f, 1.0f, 0.45f};
-      mjv_initGeom(g, mjGEOM_SPHERE, size, pos, nullptr, rgba);
-      g->category = mjCAT_DECOR;
-    }
-  }
-  const double force = d.f_contact_B.norm();
-  if (d.show_contact && force > 1e-6) {
-    if (mjvGeom* g = add()) {
-      const float rgba[4] = {0.95f, 0.15f, 0.1f, 1.0f};
-      mjv_initGeom(g, mjGEOM_ARROW, nullptr, nullptr, nullptr, rgba);
-      const double length = std::min(kArrowMaxLength, kArrowMetresPerNewton * force);
-      const Eigen::Vector3d tip = d.p_contact_B + length * d.f_contact_B / force;
-      mjv_makeConnector(g, mjGEOM_ARROW, 0.008, d.p_contact_B.x(), d.p_contact_B.y(),
-                        d.p_contact_B.z(), tip.x(), tip.y(), tip.z());
-      g->category = mjCAT_DECOR;
-    }
-  }
-}
-
 void OffscreenRecorder::ReadFrame(std::vector<unsigned char>* rgb) {
   const mjrRect viewport = {0, 0, spec_.width, spec_.height};
   mjr_readPixels(bottom_up_.data(), nullptr, viewport, &context_);
@@ -108,7 +78,7 @@ void OffscreenRecorder::Render(mjData* data, const FrameDecorations& decorations
                                std::vector<unsigned char>* rgb) {
   const mjrRect viewport = {0, 0, spec_.width, spec_.height};
   mjv_updateScene(&model_, data, &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
-  AddDecorations(decorations);
+  AddDecorations(decorations, &scene_);
   mjr_render(viewport, &scene_, &context_);
   char values[128];
   std::snprintf(values, sizeof(values), "%.2f s\n%.2f N\n%.2f N", decorations.t_s,

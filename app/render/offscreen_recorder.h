@@ -6,8 +6,8 @@
 /// Setup checks what MuJoCo would otherwise get wrong silently: the off-screen buffer must really
 /// be active after mjr_setBuffer, and the requested size must fit the model's off-screen size
 /// (<visual><global offwidth offheight>). Scene quality (shadow map size, multisampling) can be
-/// lowered per run for speed. Decorations: a translucent marker at the mapped target, the contact
-/// force as an arrow, and an overlay with the time and the forces.
+/// lowered per run for speed. Decorations: those of app/render/scene_decorations.h (the target
+/// marker, the contact and stylus forces as arrows) and an overlay with the time and the forces.
 /// Create, use and destroy on one thread, with an OsMesaContext alive and current.
 
 #include <mujoco/mujoco.h>
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "app/render/osmesa_context.h"
+#include "app/render/scene_decorations.h"  // FrameDecorations
 
 namespace teleop::app {
 
@@ -36,17 +37,6 @@ struct RecorderSpec {
   int multisamples{0};  ///< off-screen multisampling
 };
 
-/// What to draw on top of the scene for one frame.
-struct FrameDecorations {
-  double t_s{0.0};
-  bool show_target{false};
-  Eigen::Vector3d p_target_B{Eigen::Vector3d::Zero()};
-  bool show_contact{false};
-  Eigen::Vector3d p_contact_B{Eigen::Vector3d::Zero()};  ///< where the arrow starts
-  Eigen::Vector3d f_contact_B{Eigen::Vector3d::Zero()};  ///< force on the robot [N]
-  double feedback_n{0.0};                                ///< |force on the stylus| [N]
-};
-
 class OffscreenRecorder {
  public:
   /// `model` must outlive the recorder; its vis.quality settings are overridden by `spec` for the
@@ -64,7 +54,6 @@ class OffscreenRecorder {
   int height() const { return spec_.height; }
 
  private:
-  void AddDecorations(const FrameDecorations& decorations);
   // reads the framebuffer and flips it to top-down: the only flip in the program
   void ReadFrame(std::vector<unsigned char>* rgb);
 
