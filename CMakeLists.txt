@@ -5,6 +5,7 @@ project(teleop_testbed VERSION 0.1.0 LANGUAGES CXX)
 option(TELEOP_BUILD_TESTS "Build the GoogleTest suite and the benchmarks" ON)
 option(TELEOP_STRICT "Treat compiler warnings as errors" OFF)
 option(TELEOP_WITH_RENDER "Off-screen video with OSMesa and ffmpeg" ON)
+option(TELEOP_WITH_VIEWER "Live viewer window with GLFW" ON)
 option(TELEOP_WITH_OPENHAPTICS "Geomagic Touch backend through the OpenHaptics HD API" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -104,6 +104,17 @@ else()
   target_sources(teleop_app PRIVATE run/video_recording_disabled.cc)
 endif()
 
+# the live window of `teleop run --view`: GLFW (Debian libglfw3-dev) and MuJoCo's renderer on the
+# window's OpenGL context (MuJoCo loads the GL functions itself); without it --view is a clear error
+if(TELEOP_WITH_VIEWER)
+  find_package(glfw3 3.3 REQUIRED)
+  target_sources(teleop_app PRIVATE viewer/viewer_window.cc)
+  target_link_libraries(teleop_app PRIVATE glfw)
+  target_compile_definitions(teleop_app PUBLIC TELEOP_HAVE_VIEWER=1)
+else()
+  target_sources(teleop_app PRIVATE viewer/viewer_window_disabled.cc)
+endif()
+
 # the Geomagic Touch through OpenHaptics; without it master.source: touch is a clear error
 if(TELEOP_WITH_OPENHAPTICS)
   target_sources(teleop_app PRIVATE hardware/touch_device.cc)

@@ -13,6 +13,11 @@ packages=(
   libgl-dev libopengl-dev
   # off-screen rendering (software GL) and video encoding
   libosmesa6-dev ffmpeg
+  # the live window of `teleop run --view` (GLFW; TELEOP_WITH_VIEWER)
+  libglfw3-dev
+  # the viewer's tests: a virtual X server (xvfb-run needs xauth), synthetic keys and mouse drags,
+  # and screenshots taken from outside the program (xwd) converted for the colour checks (netpbm)
+  xvfb xauth xdotool x11-apps netpbm
   # the run's plots (app/report/plots): gnuplot 5.4 with the pngcairo terminal, no X11
   gnuplot-nox
   # tests and benchmarks (KDL is the speed and correctness reference; Ipopt the QP solver's,

@@ -110,6 +110,7 @@ add_executable(app_tests
   app/udp_stylus_test.cc
   app/udp_telemetry_test.cc
   app/urdf_chain_loader_test.cc
+  app/viewer_window_test.cc
   app/wall_clock_pacer_test.cc
   app/worker_pool_test.cc
   app/yaml_fields_test.cc
