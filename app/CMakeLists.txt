@@ -35,6 +35,7 @@ add_library(teleop_app STATIC
   sources/faulty_link.cc
   sources/recorded_trace.cc
   sources/simulated_stylus.cc
+  viewer/mouse_stylus.cc
   cli/fk_command.cc
   hardware/dynamixel_bus.cc
   hardware/dynamixel_robot.cc
@@ -44,6 +45,7 @@ add_library(teleop_app STATIC
   model/source_tree.cc
   model/urdf_chain_loader.cc
   report/atomic_file.cc
+  report/background_writer.cc
   report/csv_log_writer.cc
   report/json_writer.cc
   report/junit_writer.cc
@@ -55,6 +57,7 @@ add_library(teleop_app STATIC
   run/scenario_inputs_check.cc
   run/figure_catalog.cc
   run/interrupt.cc
+  run/realtime_priority.cc
   run/rig_model.cc
   run/scenario_runner.cc
   run/seiko_metrics.cc

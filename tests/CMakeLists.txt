@@ -111,6 +111,9 @@ add_executable(app_tests
   app/udp_telemetry_test.cc
   app/urdf_chain_loader_test.cc
   app/wall_clock_pacer_test.cc
+  app/mouse_stylus_test.cc
+  app/background_writer_test.cc
+  app/live_run_test.cc
   app/worker_pool_test.cc
   app/yaml_fields_test.cc
 )

@@ -1,7 +1,9 @@
 #include "app/cli/run_command.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "app/cli/cli.h"
 #include "app/cli/path_option_check.h"
@@ -30,7 +32,26 @@ void AddScenarioOptions(CLI::App* command, RunCommandOptions* options) {
 std::vector<std::string> Overrides(const RunCommandOptions& options) {
   std::vector<std::string> overrides = options.set;
   if (!options.backend.empty()) overrides.push_back("robot.backend=" + options.backend);
+  if (options.until_stopped) overrides.push_back("duration_s=.inf");
   return overrides;
+}
+
+// --speed: a positive number of simulated seconds per wall second, or "max"
+std::string ParseSpeed(const std::string& text, double* speed) {
+  if (text == "max") {
+    *speed = std::numeric_limits<double>::infinity();
+    return "";
+  }
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value) ||
+      value <= 0.0 || value > 1000.0) {
+    return "expected a number in (0, 1000] (simulated seconds per wall second, e.g. 0.25, 0.5, "
+           "1, 2) or max, got '" +
+           text + "'";
+  }
+  *speed = value;
+  return "";
 }
 
 std::string Format(double value) {
@@ -71,6 +92,21 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
                   "also write the stylus samples as a trace CSV (t, x, y, z, clutch, button2); "
                   "one scenario only")
       ->check(NotEmptyPath);
+  run->add_flag("--view", options->view,
+                "a live window on the simulated run (needs a display); the loop runs on the wall "
+                "clock at --speed");
+  run->add_option_function<std::string>(
+         "--speed",
+         [options](const std::string& text) {
+           if (const std::string error = ParseSpeed(text, &options->speed); !error.empty()) {
+             throw CLI::ValidationError("--speed", error);
+           }
+         },
+         "pace a simulated run on the wall clock: 0.25, 0.5, 1, 2 (simulated s per wall s) or "
+         "max (default: unpaced; 1 with --view)")
+      ->type_name("X");
+  run->add_flag("--until-stopped", options->until_stopped,
+                "run until Ctrl-C or the viewer's window closes (as duration_s: .inf)");
   return run;
 }
 
@@ -106,6 +142,8 @@ int RunOne(const Scenario& scenario, const std::string& out_dir, const RunComman
     run.telemetry_url = kDefaultTelemetryUrl;
   run.telemetry_every = options.telemetry_every;
   run.interrupts = InterruptCount();
+  run.view = options.view;
+  run.speed = options.speed;
   const RunResult result = RunScenario(scenario, run);
   PrintRunResult(scenario, result, out);
   if (result.interrupted) return kExitInterrupted;

@@ -2,6 +2,7 @@
 /// `teleop run SCENARIO...` and `teleop validate SCENARIO...`.
 
 #include <CLI/CLI.hpp>
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -20,6 +21,10 @@ struct RunCommandOptions {
   bool telemetry_given{false};  ///< --telemetry appeared (maybe without a value)
   int telemetry_every{10};      ///< --telemetry-every N
   std::string record_trace;     ///< --record-trace FILE
+  bool view{false};             ///< --view: a live window
+  /// --speed: simulated s per wall s (+inf for "max"); NaN when not given (1 with --view)
+  double speed{std::numeric_limits<double>::quiet_NaN()};
+  bool until_stopped{false};  ///< --until-stopped: duration_s = .inf
 };
 
 CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options);

@@ -51,12 +51,21 @@ void CsvLogWriter::WriteRow(const double* values, std::size_t count) {
   }
   *p++ = '\n';
   const std::size_t n = static_cast<std::size_t>(p - line_.data());
-  if (std::fwrite(line_.data(), 1, n, file_.stream()) != n) {
+  if (background_) {
+    background_->Append(line_.data(), n);
+  } else if (std::fwrite(line_.data(), 1, n, file_.stream()) != n) {
     throw OutputError(file_.path() + ": write failed");
   }
   ++rows_;
 }
 
-void CsvLogWriter::Commit() { file_.Commit(); }
+void CsvLogWriter::WriteInBackground() {
+  if (!background_) background_ = std::make_unique<BackgroundWriter>(file_.stream());
+}
+
+void CsvLogWriter::Commit() {
+  if (background_ && !background_->Finish()) throw OutputError(file_.path() + ": write failed");
+  file_.Commit();
+}
 
 }  // namespace teleop::app

@@ -4,10 +4,12 @@
 /// row per logged tick. Numbers are printed in the shortest form that reads back to the same
 /// double (std::to_chars), so the same run gives the same bytes. Written through an AtomicFile.
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "app/report/atomic_file.h"
+#include "app/report/background_writer.h"
 
 namespace teleop::app {
 
@@ -24,11 +26,16 @@ class CsvLogWriter {
   void WriteRow(const double* values, std::size_t count);
   std::size_t rows() const { return rows_; }
 
-  /// Completes the file under its final name.
+  /// From now on the rows are written by a thread of their own (BackgroundWriter): WriteRow
+  /// then never waits for the disk, and a failed write is reported by Commit instead.
+  void WriteInBackground();
+
+  /// Completes the file under its final name. Throws OutputError.
   void Commit();
 
  private:
   AtomicFile file_;
+  std::unique_ptr<BackgroundWriter> background_;
   std::vector<std::string> columns_;
   std::vector<char> line_;
   std::size_t rows_{0};

@@ -41,7 +41,7 @@ const std::vector<std::string>& FigureCatalog() {
     for (const std::vector<std::string>* sink :
          {&ClockSink::FigureNames(), &MetricsSink::FigureNames(), &InteractionSink::FigureNames(),
           &SeikoSink::FigureNames(), &VideoSink::FigureNames(), &DeviceSink::FigureNames(),
-          &TelemetrySink::FigureNames()}) {
+          &TelemetrySink::FigureNames(), &ViewerSink::FigureNames()}) {
       AddFigureNames(*sink, &names);
     }
     return names;

@@ -5,7 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <optional>
+#include <thread>
 
 #include "app/build_info.h"
 #include "app/model/source_tree.h"
@@ -14,9 +17,11 @@
 #include "app/report/json_writer.h"
 #include "app/report/plots.h"
 #include "app/report/udp_telemetry.h"
+#include "app/run/realtime_priority.h"
 #include "app/run/tick_log.h"
 #include "app/run/tick_sinks.h"
 #include "app/scenario/scenario_loader.h"
+#include "app/viewer/viewer_window.h"
 
 namespace teleop::app {
 namespace {
@@ -158,19 +163,86 @@ RunReport RunFiguresOnly(const std::shared_ptr<const RigModel>& model) {
   return RunTicks(&session, sinks);
 }
 
+// A viewed run: the window was opened before anything was written; the loop runs in its own
+// thread (the window must stay on this one) and never waits for it. The window closes when the
+// loop ends; closing it first, or a signal, stops the loop at its next tick.
+RunReport RunViewed(Session* session, const std::vector<TickSink*>& sinks, LiveView* live,
+                    std::unique_ptr<ViewerWindow> window,
+                    const volatile std::sig_atomic_t* interrupts) {
+  live->pacer = session->pacer();
+  live->mouse = session->mouse();
+  RunReport report;
+  std::exception_ptr failure;
+  std::thread loop([&] {
+    try {
+      report = RunTicks(session, sinks, interrupts, &live->stop_requested);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    live->loop_finished = true;
+  });
+  try {
+    window->Run(interrupts);
+  } catch (...) {
+    // the window failed: the loop stops as if it had been closed
+    live->stop_requested = true;
+    if (live->pacer != nullptr) live->pacer->Release();
+    loop.join();
+    throw;
+  }
+  loop.join();
+  window.reset();  // gone before the plots are drawn
+  if (failure) std::rethrow_exception(failure);
+  return report;
+}
+
+SessionPacing PacingOf(const RunOptions& options) {
+  SessionPacing pacing;
+  pacing.wall_clock = options.view || !std::isnan(options.speed);
+  pacing.speed = std::isnan(options.speed) ? 1.0 : options.speed;
+  return pacing;
+}
+
+// the viewer's window on `model`, checked before anything is written (ViewerError: exit 2)
+std::unique_ptr<ViewerWindow> OpenViewer(const RigModel& model, LiveView* live) {
+  const Scenario& scenario = model.scenario();
+  if (scenario.robot.backend == RobotBackendKind::kHardware) {
+    throw ScenarioError("--view: the viewer shows the simulation, and robot.backend is hardware");
+  }
+  ViewerConfig config;
+  config.title = "teleop: " + scenario.name;
+  // the free camera of render: (a named camera is one Tab away), so the mouse orbits at once
+  config.camera.azimuth_deg = scenario.render.azimuth_deg;
+  config.camera.elevation_deg = scenario.render.elevation_deg;
+  config.camera.distance_m = scenario.render.distance_m;
+  config.camera.lookat_m = scenario.render.lookat_m;
+  return std::make_unique<ViewerWindow>(*model.mj_model(), config, live);
+}
+
 }  // namespace
 
 bool HasBound(double bound) { return std::isfinite(bound) && std::abs(bound) < 1e300; }
 
 RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
-                   const volatile std::sig_atomic_t* interrupts) {
+                   const volatile std::sig_atomic_t* interrupts,
+                   const std::atomic<bool>* stop_requested) {
   const Scenario& scenario = session->model().scenario();
   TeleopPipeline& pipeline = session->pipeline();
   RobotBackend& robot = session->robot();
   StylusSource& stylus = session->stylus();
   HapticDevice& device = session->device();
   const double dt = 1.0 / scenario.rates.haptic_hz;
-  const long ticks = std::lround(scenario.duration_s * scenario.rates.haptic_hz);
+  // a live run (duration_s: .inf) runs until it is stopped
+  const long ticks = std::isfinite(scenario.duration_s)
+                         ? std::lround(scenario.duration_s * scenario.rates.haptic_hz)
+                         : std::numeric_limits<long>::max();
+
+  // a loop on the wall clock wakes on time even on a busy machine (app/run/realtime_priority.h)
+  std::optional<RealtimePriority> priority;
+  if (WallClockPacer* pacer = session->pacer(); pacer != nullptr && std::isfinite(pacer->speed())) {
+    priority.emplace();
+    pacer->set_realtime(priority->raised());
+  }
 
   RobotState state;
   if (const Status s = robot.Read(0.0, &state); s.code == StatusCode::kFailed) {
@@ -189,6 +261,7 @@ RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
   long k = 0;
   for (; k < ticks; ++k) {
     if (interrupts != nullptr && *interrupts > 0) break;
+    if (stop_requested != nullptr && stop_requested->load(std::memory_order_relaxed)) break;
     const double t = k * dt;
     stylus.Read(t, &sample);
     if (const Status s = robot.Read(t, &state); s.code == StatusCode::kFailed) {
@@ -222,6 +295,9 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   if (options.render && scenario.robot.backend == RobotBackendKind::kHardware) {
     throw ScenarioError("--render: rendering needs the simulation, and robot.backend is hardware");
   }
+  if (scenario.master.source == MasterSource::kMouse && !options.view) {
+    throw ScenarioError("master.source: mouse: the stylus is moved in the viewer; run with --view");
+  }
   // every file the run reads, read before anything is written
   const std::shared_ptr<const RigModel> model = RigModel::Build(scenario);
   const std::vector<std::string>& columns = model->log_columns();
@@ -238,6 +314,14 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     }
   }
 
+  // the viewer: a display that refuses is bad input, found before anything is written
+  std::unique_ptr<LiveView> live;
+  std::unique_ptr<ViewerWindow> window;
+  if (options.view) {
+    live = std::make_unique<LiveView>();
+    window = OpenViewer(*model, live.get());
+  }
+
   CreatedFolders folders;
   std::unique_ptr<CsvLogWriter> log;
   if (options.write_outputs) folders.Create(result.out_dir);
@@ -252,7 +336,12 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   }
 
   // the run: one session, its sinks in summary order
-  Session session(model);
+  Session session(model, PacingOf(options));
+  // a loop on the wall clock must not wait for the disk
+  if (session.paced()) {
+    if (log) log->WriteInBackground();
+    if (trace) trace->WriteInBackground();
+  }
   const TickLog tick_log(model->chain(), &session.pipeline().ik());
   const double hz = scenario.rates.haptic_hz;
   ClockSink clock;
@@ -265,6 +354,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   std::unique_ptr<LogSink> log_sink;
   std::unique_ptr<TraceSink> trace_sink;
   std::unique_ptr<ProgressSink> progress;
+  std::unique_ptr<ViewerSink> viewer;
   std::vector<TickSink*> sinks = {&clock, &metrics, &interaction};
   if (scenario.ik.solver == IkSolverKind::kSeiko) {
     seiko = std::make_unique<SeikoSink>(model->robot_table().effort_n_m,
@@ -294,7 +384,15 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     progress = std::make_unique<ProgressSink>(options.progress, scenario.name, scenario.duration_s);
     sinks.push_back(progress.get());
   }
-  RunReport report = RunTicks(&session, sinks, options.interrupts);
+  if (window) {
+    viewer = std::make_unique<ViewerSink>(live.get(), session.world(),
+                                          model->pipeline_config().mapping.R_BD,
+                                          session.device().spec().max_force_n);
+    sinks.push_back(viewer.get());
+  }
+  RunReport report =
+      window ? RunViewed(&session, sinks, live.get(), std::move(window), options.interrupts)
+             : RunTicks(&session, sinks, options.interrupts);
   result.figures = std::move(report.figures);
   result.warnings = std::move(report.warnings);
   result.interrupted = report.interrupted;
@@ -404,7 +502,10 @@ std::string FailedExpectationsMessage(const RunResult& result) {
 
 void PrintRunResult(const Scenario& scenario, const RunResult& result, std::ostream& out) {
   const double ticks = FigureValue(result.figures, "ticks");
-  if (result.interrupted) {
+  if (result.interrupted && !std::isfinite(scenario.duration_s)) {
+    out << scenario.name << ": stopped after " << Format(ticks / scenario.rates.haptic_hz)
+        << " s -> " << result.out_dir << "\n";
+  } else if (result.interrupted) {
     out << scenario.name << ": interrupted after " << Format(ticks / scenario.rates.haptic_hz)
         << " of " << Format(scenario.duration_s) << " s -> " << result.out_dir << "\n";
   } else {

@@ -15,7 +15,10 @@
 /// stylus, read the arm, TeleopPipeline::Step, write the command to the arm and the force to the
 /// stylus, advance physics to the next tick, hand the tick to the sinks (app/run/tick_sinks.h).
 
+#include <atomic>
+#include <cmath>
 #include <csignal>
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -48,6 +51,14 @@ struct RunOptions {
   /// tick and finishes as interrupted; at 2 or more the video and plots still to do are dropped.
   /// Null: not interruptible.
   const volatile std::sig_atomic_t* interrupts{nullptr};
+  /// A live window on the run (app/viewer/viewer_window.h): the tick loop runs in its own thread
+  /// while the window draws on this one; closing it ends the run as a signal does. Simulation
+  /// only; a scene the viewer cannot open (no display) is a ViewerError before anything is
+  /// written.
+  bool view{false};
+  /// The pace of a simulated run on the wall clock (--speed), simulated s per wall s; +inf: as
+  /// fast as it can. NaN: unpaced, or 1 with `view`. A live device always runs at 1.
+  double speed{std::numeric_limits<double>::quiet_NaN()};
 };
 
 /// An absent bound of an expectation (the loader's ±1e300 default) is written and printed as
@@ -74,9 +85,12 @@ struct RunResult {
 };
 
 /// Runs one session of `model` through the tick loop with `sinks` (in order) and returns what
-/// they report. Throws DeviceError if the arm fails (it holds first).
+/// they report: duration_s of ticks, or until stopped when it is infinite. A signal counted in
+/// `interrupts` or `stop_requested` (the viewer's window closed) ends it at the next tick, as an
+/// interrupted run. Throws DeviceError if the arm fails (it holds first).
 RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
-                   const volatile std::sig_atomic_t* interrupts = nullptr);
+                   const volatile std::sig_atomic_t* interrupts = nullptr,
+                   const std::atomic<bool>* stop_requested = nullptr);
 
 /// Runs `scenario` (and its variants). Throws ScenarioError, ModelError, MujocoLoadError,
 /// TraceError, DeviceError, RenderError or OutputError; the output directory is then as it was.

@@ -12,6 +12,7 @@
 #include "app/sources/faulty_link.h"
 #include "app/sources/recorded_trace.h"
 #include "app/sources/simulated_stylus.h"
+#include "app/viewer/mouse_stylus.h"
 
 namespace teleop::app {
 namespace {
@@ -39,9 +40,17 @@ std::unique_ptr<DynamixelRobot> MakeHardwareArm(const Scenario& scenario,
 
 }  // namespace
 
-Session::Session(std::shared_ptr<const RigModel> model)
+Session::Session(std::shared_ptr<const RigModel> model, const SessionPacing& pacing)
     : model_(std::move(model)), pipeline_(model_->pipeline_config(), model_->chain()) {
   const Scenario& scenario = model_->scenario();
+  const MasterSource source = scenario.master.source;
+  const bool live_device = scenario.robot.backend == RobotBackendKind::kHardware ||
+                           source == MasterSource::kTouch || source == MasterSource::kUdp;
+  if (live_device && pacing.wall_clock && pacing.speed != 1.0) {
+    throw ScenarioError(
+        "--speed: a run with a live device (the arm, the Touch or a UDP stylus) keeps the wall "
+        "clock's pace; expected --speed 1");
+  }
   const SerialChain& chain = model_->chain();
 
   // the arm
@@ -91,6 +100,14 @@ Session::Session(std::shared_ptr<const RigModel> model)
       device_ = std::move(udp);
       break;
     }
+    case MasterSource::kMouse: {
+      const PipelineConfig& config = model_->pipeline_config();
+      auto mouse = std::make_unique<MouseStylus>(config.mapping.R_BD, config.mapping.scale,
+                                                 HapticDeviceSpec{});
+      mouse_ = mouse.get();
+      device_ = std::move(mouse);
+      break;
+    }
     case MasterSource::kSynthetic:
     case MasterSource::kRecorded: {
       std::unique_ptr<SyntheticTrace> trace;
@@ -112,9 +129,11 @@ Session::Session(std::shared_ptr<const RigModel> model)
     }
   }
   // a live master device: the simulation keeps pace with the wall clock so that the device's
-  // samples and the rendered force line up with real time (the real arm already does)
-  if (!pacer_ && (master.source == MasterSource::kTouch || master.source == MasterSource::kUdp)) {
-    pacer_ = std::make_unique<WallClockPacer>();
+  // samples and the rendered force line up with real time (the real arm already does); a mouse
+  // or a viewed run at the pace asked for
+  if (!pacer_ && live_device) pacer_ = std::make_unique<WallClockPacer>();
+  if (!pacer_ && (pacing.wall_clock || source == MasterSource::kMouse)) {
+    pacer_ = std::make_unique<WallClockPacer>(pacing.wall_clock ? pacing.speed : 1.0);
   }
 
   // the link from the device, with its faults
@@ -152,7 +171,7 @@ const std::vector<std::string>& Session::DeviceFigureNames() {
   static const std::vector<std::string> names = {
       "udp.received",    "udp.accepted",  "udp.malformed",      "udp.out_of_order",
       "udp.stale",       "udp.empty",     "udp.receive_errors", "udp.forces_sent",
-      "udp.send_errors", "pacer.overruns"};
+      "udp.send_errors", "pacer.overruns", "pacer.realtime"};
   return names;
 }
 
@@ -168,7 +187,10 @@ Figures Session::DeviceFigures() const {
       figures.push_back({names[i], static_cast<double>(values[i])});
     }
   }
-  if (pacer_) figures.push_back({names.back(), static_cast<double>(pacer_->overruns())});
+  if (pacer_) {
+    figures.push_back({names[names.size() - 2], static_cast<double>(pacer_->overruns())});
+    figures.push_back({names.back(), pacer_->realtime() ? 1.0 : 0.0});
+  }
   return figures;
 }
 

@@ -27,13 +27,23 @@
 namespace teleop::app {
 
 class MujocoRobot;
+class MouseStylus;
 class UdpStylus;
+
+/// How a session keeps time. A live device (the real arm, the Touch, a UDP stylus) always runs on
+/// the wall clock at speed 1, and the viewer's mouse stylus on the wall clock at `speed`; a
+/// simulated run only when asked (a viewed run, --speed).
+struct SessionPacing {
+  bool wall_clock{false};
+  double speed{1.0};  ///< simulated s per wall s, > 0; +inf: as fast as it can (still pausable)
+};
 
 class Session {
  public:
   /// Builds, configures and activates the backends. With robot.backend: hardware this opens and
-  /// configures the Dynamixel bus (DeviceError if it cannot). Throws DeviceError, ScenarioError.
-  explicit Session(std::shared_ptr<const RigModel> model);
+  /// configures the Dynamixel bus (DeviceError if it cannot). Throws DeviceError, ScenarioError
+  /// (a speed other than 1 with a live device).
+  explicit Session(std::shared_ptr<const RigModel> model, const SessionPacing& pacing = {});
   /// Holds the arm (RobotBackend::Deactivate) if the run did not.
   ~Session();
   Session(const Session&) = delete;
@@ -50,8 +60,12 @@ class Session {
   /// The operator's intended motion, when synthetic and without the hand model (for the filter
   /// figures); else null.
   const SyntheticTrace* intention() const { return intention_.get(); }
-  /// Whether the loop runs on the wall clock (a live device is in it).
+  /// Whether the loop runs on the wall clock (a live device is in it, or it was asked to).
   bool paced() const { return pacer_ != nullptr; }
+  /// The pacer of a paced run (its pause, step and release are thread-safe); else null.
+  WallClockPacer* pacer() { return pacer_.get(); }
+  /// The stylus of master.source: mouse, for the viewer to move; else null.
+  MouseStylus* mouse() { return mouse_; }
 
   /// Advances the world to t_s; with a live device it then waits for the wall clock too.
   void AdvanceTo(double t_s);
@@ -72,6 +86,7 @@ class Session {
   std::unique_ptr<WallClockPacer> pacer_;
   std::unique_ptr<HapticDevice> device_;
   const UdpStylus* udp_{nullptr};
+  MouseStylus* mouse_{nullptr};
   std::unique_ptr<StylusSource> link_;
   StylusSource* stylus_{nullptr};
   std::unique_ptr<SyntheticTrace> intention_;

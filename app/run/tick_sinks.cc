@@ -4,6 +4,8 @@
 #include <cstdio>
 
 #include "app/run/figure_catalog.h"
+#include "app/run/wall_clock_pacer.h"
+#include "app/scenario/yaml_fields.h"
 
 namespace teleop::app {
 namespace {
@@ -230,12 +232,18 @@ void ProgressSink::OnTick(const TickView& tick) {
   const double t = tick.t_s;
   const double wall = std::chrono::duration<double>(now - start_).count();
   const double rate = wall > 0 ? t / wall : 0.0;
-  const double eta = rate > 0 ? (duration_s_ - t) / rate : 0.0;
-  const int filled = static_cast<int>(20.0 * t / duration_s_);
   char line[200];
-  std::snprintf(line, sizeof(line),
-                "\r[%s] [%-20.*s] %6.2f / %.2f s  %5.1fx real time  ETA %4.1f s ", name_.c_str(),
-                filled, "####################", t, duration_s_, rate, eta);
+  if (std::isfinite(duration_s_)) {
+    const double eta = rate > 0 ? (duration_s_ - t) / rate : 0.0;
+    const int filled = static_cast<int>(20.0 * t / duration_s_);
+    std::snprintf(line, sizeof(line),
+                  "\r[%s] [%-20.*s] %6.2f / %.2f s  %5.1fx real time  ETA %4.1f s ",
+                  name_.c_str(), filled, "####################", t, duration_s_, rate, eta);
+  } else {
+    // a live run: no end to show
+    std::snprintf(line, sizeof(line), "\r[%s] %8.2f s  %5.2fx real time  (Ctrl-C stops) ",
+                  name_.c_str(), t, rate);
+  }
   *terminal_ << line << std::flush;
 }
 
@@ -254,6 +262,84 @@ void DeviceSink::Finish(RunReport* report) {
     report->warnings.push_back("master.udp: no datagram arrived on " + udp.address + ":" +
                                std::to_string(udp.port) + " during the run");
   }
+}
+
+// ---- viewer --------------------------------------------------------------------------------
+
+namespace {
+
+void Copy3(const Eigen::Vector3d& from, double* to) {
+  for (int i = 0; i < 3; ++i) to[i] = from[i];
+}
+
+// the real-time factor shown is that of the last half second of wall time
+constexpr double kRealTimeWindowS = 0.5;
+
+}  // namespace
+
+ViewerSink::ViewerSink(LiveView* live, const MujocoWorld* world, const Eigen::Matrix3d& R_BD,
+                       double max_force_n)
+    : live_(live), world_(world), R_BD_(R_BD) {
+  if (world->model().nq > ViewFrame::kMaxQpos) {
+    throw ScenarioError("--view: the viewer draws at most " + std::to_string(ViewFrame::kMaxQpos) +
+                      " generalised coordinates; the scene has " +
+                      std::to_string(world->model().nq));
+  }
+  frame_.nq = world->model().nq;
+  frame_.max_force_n = max_force_n;
+  if (live_->pacer != nullptr) frame_.speed = live_->pacer->speed();
+}
+
+void ViewerSink::CopyWorld() {
+  const mjtNum* qpos = world_->data().qpos;
+  std::copy(qpos, qpos + frame_.nq, frame_.qpos);
+}
+
+void ViewerSink::Start(const RobotState& robot) {
+  start_ = window_start_ = Clock::now();
+  CopyWorld();
+  Copy3(robot.X_BE.translation(), frame_.p_ee_B);
+  live_->frames.Publish(frame_);
+}
+
+void ViewerSink::OnTick(const TickView& tick) {
+  const double t = tick.t_s + tick.dt_s;
+  frame_.tick = tick.index;
+  frame_.t_s = t;
+  CopyWorld();
+  frame_.has_target = true;
+  Copy3(tick.out->X_BE_target.translation(), frame_.p_target_B);
+  Copy3(tick.robot->X_BE.translation(), frame_.p_ee_B);
+  frame_.in_contact = tick.robot->in_contact;
+  Copy3(tick.robot->f_contact_B, frame_.f_contact_B);
+  Copy3(R_BD_ * tick.out->f_D, frame_.f_feedback_B);
+  frame_.feedback_n = tick.out->f_D.norm();
+  frame_.clutch = tick.sample->clutch;
+  if (const WallClockPacer* pacer = live_->pacer) {
+    frame_.overruns = pacer->overruns();
+    frame_.paused = pacer->paused();
+  }
+  const Clock::time_point now = Clock::now();
+  const double window_s = std::chrono::duration<double>(now - window_start_).count();
+  if (window_s >= kRealTimeWindowS) {
+    frame_.real_time_factor = (t - window_start_t_s_) / window_s;
+    window_start_ = now;
+    window_start_t_s_ = t;
+  }
+  live_->frames.Publish(frame_);
+}
+
+const std::vector<std::string>& ViewerSink::FigureNames() {
+  static const std::vector<std::string> names = {"viewer.frames", "viewer.fps",
+                                                 "viewer.paused_s"};
+  return names;
+}
+
+void ViewerSink::Finish(RunReport* report) {
+  const double wall_s = std::chrono::duration<double>(Clock::now() - start_).count();
+  const double frames = static_cast<double>(live_->frames_drawn.load());
+  const double paused_s = live_->pacer != nullptr ? live_->pacer->paused_s() : 0.0;
+  Append(Named(FigureNames(), {frames, wall_s > 0 ? frames / wall_s : 0.0, paused_s}), report);
 }
 
 }  // namespace teleop::app

@@ -14,6 +14,8 @@
 ///   ProgressSink     a progress line on a terminal; no figures
 ///   DeviceSink       the live devices' figures (Session::DeviceFigureNames) and the input that
 ///                    never arrived (a UDP stylus with no sender)
+///   ViewerSink       the tick as a ViewFrame for the viewer window (viewer.frames, viewer.fps,
+///                    viewer.paused_s)
 ///
 /// Every sink's figures join their group (AddFigures, app/run/figure_catalog.h): a figure of a
 /// group an earlier sink began goes after that group's last figure, so each group is written once.
@@ -33,6 +35,7 @@
 #include "app/run/tick_log.h"
 #include "app/run/tick_sink.h"
 #include "app/run/video_recording.h"
+#include "app/viewer/live_view.h"
 
 namespace teleop::app {
 
@@ -171,6 +174,29 @@ class DeviceSink final : public TickSink {
 
  private:
   const Session* session_;
+};
+
+class ViewerSink final : public TickSink {
+ public:
+  /// Publishes every tick of `world` (the session's) to `live`, whose pacer, if any, gives the
+  /// pause, pace and overruns. `R_BD`: the mapping's rotation, for the stylus force in robot
+  /// axes; `max_force_n`: the device's limit. `live` and `world` must outlive the sink.
+  ViewerSink(LiveView* live, const MujocoWorld* world, const Eigen::Matrix3d& R_BD,
+             double max_force_n);
+  void Start(const RobotState& robot) override;
+  void OnTick(const TickView& tick) override;
+  void Finish(RunReport* report) override;
+  static const std::vector<std::string>& FigureNames();
+
+ private:
+  void CopyWorld();
+
+  LiveView* live_;
+  const MujocoWorld* world_;
+  Eigen::Matrix3d R_BD_;
+  ViewFrame frame_;
+  std::chrono::steady_clock::time_point start_, window_start_;
+  double window_start_t_s_{0.0};
 };
 
 }  // namespace teleop::app

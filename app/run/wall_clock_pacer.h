@@ -32,6 +32,9 @@ class WallClockPacer {
   long overruns() const { return overruns_; }
   /// Wall time spent paused [s].
   double paused_s() const { return paused_s_; }
+  /// Whether the loop's thread runs under real-time scheduling (app/run/realtime_priority.h).
+  bool realtime() const { return realtime_; }
+  void set_realtime(bool realtime) { realtime_ = realtime; }
 
   double speed() const { return speed_; }
   /// Pauses or resumes the loop (at its next WaitUntil).
@@ -52,6 +55,7 @@ class WallClockPacer {
   bool started_{false};
   long overruns_{0};
   double paused_s_{0.0};
+  bool realtime_{false};
 
   mutable std::mutex mutex_;
   std::condition_variable changed_;

@@ -32,7 +32,9 @@ namespace teleop::app {
 /// robot.backend: the simulated arm in MuJoCo, or the real one on a Dynamixel bus.
 enum class RobotBackendKind { kSim, kHardware };
 /// master.source: where the stylus samples come from.
-enum class MasterSource { kSynthetic, kRecorded, kTouch, kUdp };
+/// Where the stylus samples come from: a synthetic trace, a recorded one, the Touch, a UDP peer,
+/// or the viewer window's mouse (teleop run --view).
+enum class MasterSource { kSynthetic, kRecorded, kTouch, kUdp, kMouse };
 /// mapping.rotation: a named device-to-robot rotation, or mapping.matrix.
 enum class MappingRotation { kTouchToRobot, kIdentity, kMatrix };
 /// render.camera: a named camera of the scene, or the free camera of render.azimuth_deg etc.
@@ -167,7 +169,7 @@ struct Scenario {
   std::string source_path;             ///< the file it was loaded from
   std::vector<std::string> overrides;  ///< the --set assignments applied on top
   KeyOrigins origins;                  ///< where each key's value was set (for messages)
-  double duration_s{8.0};
+  double duration_s{8.0};  ///< simulated seconds; +infinity (.inf): until stopped (a live run)
   unsigned seed{7};
   RatesConfig rates;
   RobotConfig robot;

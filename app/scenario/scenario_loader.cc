@@ -30,7 +30,8 @@ const EnumNames<RobotBackendKind> kBackendNames = {{RobotBackendKind::kSim, "sim
 const EnumNames<MasterSource> kSourceNames = {{MasterSource::kSynthetic, "synthetic"},
                                               {MasterSource::kRecorded, "recorded"},
                                               {MasterSource::kTouch, "touch"},
-                                              {MasterSource::kUdp, "udp"}};
+                                              {MasterSource::kUdp, "udp"},
+                                              {MasterSource::kMouse, "mouse"}};
 const EnumNames<MappingRotation> kRotationNames = {
     {MappingRotation::kTouchToRobot, "touch_to_robot"},
     {MappingRotation::kIdentity, "identity"},
@@ -292,7 +293,8 @@ void VisitFields(V& v, WorldConfig* p) {
 template <class V>
 void VisitFields(V& v, Scenario* s) {
   v.String("name", &s->name);
-  v.Number("duration_s", &s->duration_s, {0, 3600, true, false});
+  // .inf: a live run, until Ctrl-C or the viewer's window closes
+  v.NumberOrInfinity("duration_s", &s->duration_s, {0, 3600, true, false});
   v.Unsigned("seed", &s->seed);
   v.Section("rates", [&](V& x) { VisitFields(x, &s->rates); });
   v.Section("robot", [&](V& x) { VisitFields(x, &s->robot); });
@@ -413,7 +415,7 @@ void CheckScenario(Scenario* s) {
          "expected an even number (the video is yuv420p)");
   }
   Check(*s, "world", s->world.Validate());
-  if (s->duration_s * r.haptic_hz > 1e8) {
+  if (std::isfinite(s->duration_s) && s->duration_s * r.haptic_hz > 1e8) {
     Fail(*s, "duration_s", "too many ticks (duration_s × haptic_hz > 1e8)");
   }
 }
@@ -547,6 +549,7 @@ class FilePathCollector {
   FilePathCollector(std::map<std::string, std::string>* paths, std::string prefix)
       : paths_(paths), prefix_(std::move(prefix)) {}
   void Number(const char*, double*, Range = Range::Any()) {}
+  void NumberOrInfinity(const char*, double*, Range) {}
   void Integer(const char*, int*, int, int) {}
   void Unsigned(const char*, unsigned*) {}
   void Bool(const char*, bool*) {}

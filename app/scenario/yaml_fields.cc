@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 
 #include "app/report/csv_log_writer.h"
 
@@ -118,6 +119,31 @@ double YamlReader::ParseNumber(const char* key, const YAML::Node& node, Range ra
 
 void YamlReader::Number(const char* key, double* value, Range range) {
   if (const YAML::Node n = Find(key)) *value = ParseNumber(key, n, range);
+}
+
+namespace {
+
+// YAML 1.2's spellings of positive infinity (the core schema's float tag)
+bool IsYamlInfinity(const YAML::Node& node) {
+  if (!node.IsScalar()) return false;
+  const std::string& text = node.Scalar();
+  const std::string unsigned_text = !text.empty() && text[0] == '+' ? text.substr(1) : text;
+  return unsigned_text == ".inf" || unsigned_text == ".Inf" || unsigned_text == ".INF";
+}
+
+}  // namespace
+
+void YamlReader::NumberOrInfinity(const char* key, double* value, Range range) {
+  const YAML::Node n = Find(key);
+  if (!n) return;
+  if (IsYamlInfinity(n)) {
+    *value = std::numeric_limits<double>::infinity();
+    return;
+  }
+  if (n.IsScalar() && ParseFinite(n.Scalar(), value) && range.Contains(*value)) return;
+  throw ScenarioError(OriginOf(n, Dotted(key)).prefix + Dotted(key) + ": expected " +
+                      range.Describe() + " or .inf, got '" +
+                      (n.IsScalar() ? n.Scalar() : "a list or map") + "'");
 }
 
 void YamlReader::Integer(const char* key, int* value, int lo, int hi) {
@@ -244,6 +270,14 @@ void YamlWriter::Numbers(const char* key, const double* values, int n) {
   *out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (int i = 0; i < n; ++i) *out_ << FormatNumber(values[i]);
   *out_ << YAML::EndSeq;
+}
+
+void YamlWriter::NumberOrInfinity(const char* key, double* value, Range range) {
+  if (std::isinf(*value) && *value > 0) {
+    *out_ << YAML::Key << key << YAML::Value << ".inf";
+  } else {
+    Number(key, value, range);
+  }
 }
 
 void YamlWriter::Number(const char* key, double* value, Range) {

@@ -82,6 +82,9 @@ class YamlReader {
              std::vector<Override> overridden = {}, KeyOrigins* origins = nullptr);
 
   void Number(const char* key, double* value, Range range = Range::Any());
+  /// A number in `range`, or YAML's infinity (.inf, .Inf, .INF, optionally with +): "no end",
+  /// read as +infinity (duration_s: .inf runs until stopped).
+  void NumberOrInfinity(const char* key, double* value, Range range);
   void Integer(const char* key, int* value, int lo, int hi);
   void Unsigned(const char* key, unsigned* value);
   void Bool(const char* key, bool* value);
@@ -143,6 +146,8 @@ class YamlWriter {
   explicit YamlWriter(YAML::Emitter* out) : out_(out) {}
 
   void Number(const char* key, double* value, Range = Range::Any());
+  /// Writes +infinity as YAML's .inf, which NumberOrInfinity reads back.
+  void NumberOrInfinity(const char* key, double* value, Range);
   void Integer(const char* key, int* value, int, int);
   void Unsigned(const char* key, unsigned* value);
   void Bool(const char* key, bool* value);

@@ -272,10 +272,16 @@ std::vector<CheckedRun> CheckStudyRuns(const Study& study, const std::vector<Stu
                             "(run a hardware scenario with teleop run)");
       }
       if (scenario.master.source == MasterSource::kTouch ||
-          scenario.master.source == MasterSource::kUdp) {
+          scenario.master.source == MasterSource::kUdp ||
+          scenario.master.source == MasterSource::kMouse) {
         throw ScenarioError(scenarios.Path(run) +
                             ": master.source: a live device; a study runs synthetic or recorded "
                             "stylus motion (run a live scenario with teleop run)");
+      }
+      if (!std::isfinite(scenario.duration_s)) {
+        throw ScenarioError(scenarios.Path(run) +
+                            ": duration_s: .inf runs until stopped; a study's runs must end "
+                            "(expected a number of seconds)");
       }
       checker.Check(scenario, render);
       checked.push_back({scenario.name, scenario.seed});

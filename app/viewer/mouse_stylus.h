@@ -12,7 +12,6 @@
 /// clamped to the device limit and kept for figures; the operator sees it in the window.
 
 #include <Eigen/Core>
-#include <atomic>
 
 #include "app/hardware/latest_value.h"
 #include "core/haptics/haptic_device.h"
@@ -45,6 +44,9 @@ class MouseStylus final : public HapticDevice {
   /// What the window last set.
   const Pose& Current() const { return current_; }
 
+  /// The last force written, clamped [N] (the loop's thread).
+  const Eigen::Vector3d& force_D() const { return force_D_; }
+
  private:
   void Publish() { pose_.Publish(current_); }
 
@@ -54,6 +56,7 @@ class MouseStylus final : public HapticDevice {
   Pose current_{{0.0, 0.0, 0.0}, false};  // the window's copy
   LatestValue<Pose> pose_;                // window → loop
   Pose read_{{0.0, 0.0, 0.0}, false};     // the loop's copy
+  Eigen::Vector3d force_D_{Eigen::Vector3d::Zero()};
 };
 
 }  // namespace teleop::app

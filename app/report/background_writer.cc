@@ -1,0 +1,67 @@
+#include "app/report/background_writer.h"
+
+#include <cstring>
+
+namespace teleop::app {
+
+BackgroundWriter::BackgroundWriter(std::FILE* file) : file_(file) {
+  current_.reserve(kChunkBytes);
+  thread_ = std::thread([this] { WriteQueued(); });
+}
+
+BackgroundWriter::~BackgroundWriter() { Finish(); }
+
+void BackgroundWriter::Append(const char* data, std::size_t size) {
+  if (current_.size() + size > current_.capacity() && !current_.empty()) HandOver();
+  current_.insert(current_.end(), data, data + size);
+}
+
+void BackgroundWriter::HandOver() {
+  std::vector<char> next;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    full_.push_back(std::move(current_));
+    if (!spare_.empty()) {
+      next = std::move(spare_.back());
+      spare_.pop_back();
+    }
+  }
+  queued_.notify_one();
+  next.clear();
+  if (next.capacity() < kChunkBytes) next.reserve(kChunkBytes);
+  current_ = std::move(next);
+}
+
+void BackgroundWriter::WriteQueued() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    queued_.wait(lock, [this] { return !full_.empty() || finishing_; });
+    if (full_.empty()) return;  // finishing, and nothing left
+    std::vector<char> chunk = std::move(full_.front());
+    full_.pop_front();
+    const bool skip = failed_;
+    lock.unlock();
+    // the disk is written outside the lock: the producer can hand over meanwhile
+    const bool ok = skip || std::fwrite(chunk.data(), 1, chunk.size(), file_) == chunk.size();
+    lock.lock();
+    if (!ok) failed_ = true;
+    spare_.push_back(std::move(chunk));
+  }
+}
+
+bool BackgroundWriter::Finish() {
+  if (!finished_) {
+    finished_ = true;
+    if (!current_.empty()) HandOver();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      finishing_ = true;
+    }
+    queued_.notify_one();
+    thread_.join();
+    if (std::fflush(file_) != 0) failed_ = true;
+  }
+  return !failed_;
+}
+
+}  // namespace teleop::app

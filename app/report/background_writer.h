@@ -1,0 +1,53 @@
+#pragma once
+/// BackgroundWriter: appends bytes to an open FILE* from a thread of its own, so that a paced
+/// loop (a live run, a viewed run) never waits for the disk. A 1 MB stdio buffer flushed from
+/// the loop stalls it for milliseconds at every flush; here the loop only copies its text into
+/// an in-memory chunk and hands full chunks over under a short lock.
+///
+/// Contract
+/// - One producer thread calls Append; Finish may be called from it afterwards (or the
+///   destructor does). Append never performs I/O and never waits for the writer thread; it only
+///   allocates when every spare chunk is queued (the disk is slower than the producer).
+/// - The bytes reach the file in the order appended. Finish writes what is left, flushes the
+///   stream and joins the thread; it returns false if any write failed (the rest is dropped
+///   once one fails). The FILE* stays open and owned by the caller.
+
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace teleop::app {
+
+class BackgroundWriter {
+ public:
+  explicit BackgroundWriter(std::FILE* file);
+  ~BackgroundWriter();
+  BackgroundWriter(const BackgroundWriter&) = delete;
+  BackgroundWriter& operator=(const BackgroundWriter&) = delete;
+
+  void Append(const char* data, std::size_t size);
+  /// Writes everything appended and stops the thread; false if a write failed. Idempotent.
+  bool Finish();
+
+ private:
+  static constexpr std::size_t kChunkBytes = 256 * 1024;
+  void HandOver();  // queues the current chunk and takes a spare one
+  void WriteQueued();  // the writer thread
+
+  std::FILE* file_;
+  std::vector<char> current_;  // the producer's chunk
+
+  std::mutex mutex_;
+  std::condition_variable queued_;
+  std::deque<std::vector<char>> full_;   // guarded by mutex_
+  std::vector<std::vector<char>> spare_;  // guarded by mutex_
+  bool finishing_{false};                 // guarded by mutex_
+  bool failed_{false};                    // guarded by mutex_
+  bool finished_{false};                  // the producer's
+  std::thread thread_;
+};
+
+}  // namespace teleop::app
