@@ -15,9 +15,10 @@ packages=(
   libosmesa6-dev ffmpeg
   # the live window of `teleop run --view` (GLFW; TELEOP_WITH_VIEWER)
   libglfw3-dev
-  # the viewer's tests: a virtual X server (xvfb-run needs xauth), synthetic keys and mouse drags,
-  # and screenshots taken from outside the program (xwd) converted for the colour checks (netpbm)
-  xvfb xauth xdotool x11-apps netpbm
+  # the viewer's tests (tests/viewer): a virtual X server (its benchmark's xvfb-run needs xauth),
+  # synthetic keys and mouse drags, and Xlib to find, capture and close the window from outside
+  # the program (libx11-dev is only a recommendation of libglfw3-dev)
+  xvfb xauth xdotool libx11-dev
   # the run's plots (app/report/plots): gnuplot 5.4 with the pngcairo terminal, no X11
   gnuplot-nox
   # tests and benchmarks (KDL is the speed and correctness reference; Ipopt the QP solver's,

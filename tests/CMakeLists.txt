@@ -156,6 +156,20 @@ target_compile_definitions(integration_tests PRIVATE TELEOP_BINARY="$<TARGET_FIL
 gtest_discover_tests(integration_tests PROPERTIES LABELS integration ENVIRONMENT "${TELEOP_TEST_ENV}"
   DISCOVERY_TIMEOUT 30)
 
+# the viewer (label viewer): `teleop run --view` under a private Xvfb each test starts and stops
+# (tests/support/x_display.h), driven by xdotool; serial, as the real-time figures are measured
+if(TELEOP_WITH_VIEWER)
+  find_package(X11 REQUIRED)
+  add_executable(viewer_tests viewer/viewer_test.cc support/x_display.cc)
+  target_include_directories(viewer_tests PRIVATE ${X11_INCLUDE_DIR})
+  target_link_libraries(viewer_tests PRIVATE teleop_app teleop_test_support GTest::gtest_main
+    ${X11_LIBRARIES} teleop_warnings)
+  add_dependencies(viewer_tests teleop)
+  target_compile_definitions(viewer_tests PRIVATE TELEOP_BINARY="$<TARGET_FILE:teleop>")
+  gtest_discover_tests(viewer_tests PROPERTIES LABELS viewer RUN_SERIAL TRUE TIMEOUT 120
+    ENVIRONMENT "${TELEOP_TEST_ENV}" DISCOVERY_TIMEOUT 30)
+endif()
+
 # the shipped studies (scenarios/studies/) load, expand and pass every run's check, with the
 # number of runs their README findings are about
 foreach(study IN ITEMS "coupling_stability 168" "command_rate 60" "filter_tuning 42")

@@ -295,6 +295,12 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   if (options.render && scenario.robot.backend == RobotBackendKind::kHardware) {
     throw ScenarioError("--render: rendering needs the simulation, and robot.backend is hardware");
   }
+  if (options.view && options.render) {
+    throw ScenarioError(
+        "--view and --render: MuJoCo's renderer keeps one set of OpenGL function pointers per "
+        "process (its glad loader), so the window (GLX) and the video (OSMesa) cannot both draw; "
+        "record the video in a run without --view");
+  }
   if (scenario.master.source == MasterSource::kMouse && !options.view) {
     throw ScenarioError("master.source: mouse: the stylus is moved in the viewer; run with --view");
   }
@@ -361,10 +367,12 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
                                         scenario.ik.seiko.torque_limit_fraction, hz);
     sinks.push_back(seiko.get());
   }
-  const bool render = (options.render || scenario.render.enabled) && options.video;
+  // the window and the video cannot share the process's OpenGL (see --render above)
+  const bool render = (options.render || scenario.render.enabled) && options.video && !options.view;
   if (render && options.write_outputs) {
     video = std::make_unique<VideoSink>(session.world(), scenario.render, scenario.duration_s,
-                                        result.out_dir + "/video.mp4");
+                                        result.out_dir + "/video.mp4",
+                                        model->pipeline_config().mapping.R_BD);
     sinks.push_back(video.get());
   }
   sinks.push_back(&device);
@@ -393,6 +401,11 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   RunReport report =
       window ? RunViewed(&session, sinks, live.get(), std::move(window), options.interrupts)
              : RunTicks(&session, sinks, options.interrupts);
+  if (options.view && scenario.render.enabled && options.video) {
+    report.warnings.push_back(
+        "render.enabled: no video.mp4 with --view (the window and the video cannot share the "
+        "process's OpenGL); record it in a run without --view");
+  }
   result.figures = std::move(report.figures);
   result.warnings = std::move(report.warnings);
   result.interrupted = report.interrupted;

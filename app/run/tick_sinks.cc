@@ -174,11 +174,13 @@ void TraceSink::OnTick(const TickView& tick) {
 // ---- video ---------------------------------------------------------------------------------
 
 VideoSink::VideoSink(MujocoWorld* world, const RenderConfig& config, double duration_s,
-                     const std::string& path)
+                     const std::string& path, const Eigen::Matrix3d& R_BD)
     : video_(std::make_unique<VideoRecording>(world, config, path)),
+      R_BD_(R_BD),
       last_frame_t_s_(duration_s - 0.5 / config.fps) {
   decorations_.show_target = true;
   decorations_.show_contact = true;
+  decorations_.show_feedback = true;
 }
 
 void VideoSink::Start(const RobotState& robot) {
@@ -195,6 +197,7 @@ void VideoSink::OnTick(const TickView& tick) {
   decorations_.p_contact_B = tick.robot->X_BE.translation();
   decorations_.f_contact_B = tick.robot->f_contact_B;
   decorations_.feedback_n = tick.out->f_D.norm();
+  decorations_.f_feedback_B = R_BD_ * tick.out->f_D;
   video_->Update(t, decorations_);
 }
 

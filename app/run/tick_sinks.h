@@ -133,9 +133,10 @@ class TraceSink final : public TickSink {
 
 class VideoSink final : public TickSink {
  public:
-  /// Sets up the recording of `world` into `path`. Throws RenderError.
+  /// Sets up the recording of `world` into `path`; `R_BD` turns the stylus force into robot axes
+  /// for its arrow. Throws RenderError.
   VideoSink(MujocoWorld* world, const RenderConfig& config, double duration_s,
-            const std::string& path);
+            const std::string& path, const Eigen::Matrix3d& R_BD);
   void Start(const RobotState& robot) override;
   void OnTick(const TickView& tick) override;
   /// The figures; the file is completed by Complete().
@@ -147,6 +148,7 @@ class VideoSink final : public TickSink {
 
  private:
   std::unique_ptr<VideoRecording> video_;
+  Eigen::Matrix3d R_BD_;
   double last_frame_t_s_;
   FrameDecorations decorations_;
 };
