@@ -170,6 +170,12 @@ if(TELEOP_WITH_VIEWER)
     ENVIRONMENT "${TELEOP_TEST_ENV}" DISCOVERY_TIMEOUT 30)
 endif()
 
+# the live scenarios (scenarios/live/: a mouse or a Touch, until stopped) load and check in full
+add_test(NAME shipped_live_scenarios
+  COMMAND teleop validate ${PROJECT_SOURCE_DIR}/scenarios/live/mouse_box_press.yaml
+    ${PROJECT_SOURCE_DIR}/scenarios/live/touch_box_press.yaml)
+set_tests_properties(shipped_live_scenarios PROPERTIES LABELS unit TIMEOUT 60)
+
 # the shipped studies (scenarios/studies/) load, expand and pass every run's check, with the
 # number of runs their README findings are about
 foreach(study IN ITEMS "coupling_stability 168" "command_rate 60" "filter_tuning 42")

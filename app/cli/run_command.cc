@@ -60,6 +60,20 @@ std::string Format(double value) {
   return text;
 }
 
+// --view-size: WIDTHxHEIGHT in screen pixels
+std::string ParseSize(const std::string& text, int* width, int* height) {
+  int w = 0, h = 0;
+  char end = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &end) != 2 || w < 64 || h < 64 || w > 7680 ||
+      h > 4320) {
+    return "expected WIDTHxHEIGHT in pixels, each from 64 to 7680x4320 (e.g. 1280x720), got '" +
+           text + "'";
+  }
+  *width = w;
+  *height = h;
+  return "";
+}
+
 }  // namespace
 
 CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
@@ -105,6 +119,20 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
          "pace a simulated run on the wall clock: 0.25, 0.5, 1, 2 (simulated s per wall s) or "
          "max (default: unpaced; 1 with --view)")
       ->type_name("X");
+  run->add_option_function<std::string>(
+         "--view-size",
+         [options](const std::string& text) {
+           if (const std::string error = ParseSize(text, &options->view_width,
+                                                   &options->view_height);
+               !error.empty()) {
+             throw CLI::ValidationError("--view-size", error);
+           }
+         },
+         "the window's size in screen pixels (default 960x540)")
+      ->type_name("WxH");
+  run->add_option("--view-fps", options->view_fps,
+                  "the window's frame-rate cap where the display does not pace it (default 60)")
+      ->check(CLI::Range(1.0, 1000.0));
   run->add_flag("--until-stopped", options->until_stopped,
                 "run until Ctrl-C or the viewer's window closes (as duration_s: .inf)");
   return run;
@@ -125,7 +153,10 @@ void ValidateFile(const std::string& path, const std::vector<std::string>& overr
                   std::ostream& out) {
   const Scenario scenario = LoadScenario(path, overrides);
   CheckScenarioInputs(scenario);  // the MJCF, the URDF, the trace, each variant: what run reads
-  out << path << ": ok (" << scenario.name << ", " << Format(scenario.duration_s) << " s)\n";
+  out << path << ": ok (" << scenario.name << ", "
+      << (std::isfinite(scenario.duration_s) ? Format(scenario.duration_s) + " s"
+                                             : std::string("until stopped"))
+      << ")\n";
 }
 
 /// Runs one loaded scenario into `out_dir` ("" for renders/<name>); returns its ExitCode.
@@ -143,6 +174,9 @@ int RunOne(const Scenario& scenario, const std::string& out_dir, const RunComman
   run.telemetry_every = options.telemetry_every;
   run.interrupts = InterruptCount();
   run.view = options.view;
+  run.view_width = options.view_width;
+  run.view_height = options.view_height;
+  run.view_max_fps = options.view_fps;
   run.speed = options.speed;
   const RunResult result = RunScenario(scenario, run);
   PrintRunResult(scenario, result, out);

@@ -25,6 +25,9 @@ struct RunCommandOptions {
   /// --speed: simulated s per wall s (+inf for "max"); NaN when not given (1 with --view)
   double speed{std::numeric_limits<double>::quiet_NaN()};
   bool until_stopped{false};  ///< --until-stopped: duration_s = .inf
+  int view_width{960};        ///< --view-size WxH
+  int view_height{540};
+  double view_fps{60.0};  ///< --view-fps
 };
 
 CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options);

@@ -204,13 +204,17 @@ SessionPacing PacingOf(const RunOptions& options) {
 }
 
 // the viewer's window on `model`, checked before anything is written (ViewerError: exit 2)
-std::unique_ptr<ViewerWindow> OpenViewer(const RigModel& model, LiveView* live) {
+std::unique_ptr<ViewerWindow> OpenViewer(const RigModel& model, const RunOptions& options,
+                                         LiveView* live) {
   const Scenario& scenario = model.scenario();
   if (scenario.robot.backend == RobotBackendKind::kHardware) {
     throw ScenarioError("--view: the viewer shows the simulation, and robot.backend is hardware");
   }
   ViewerConfig config;
   config.title = "teleop: " + scenario.name;
+  config.width = options.view_width;
+  config.height = options.view_height;
+  config.max_fps = options.view_max_fps;
   // the free camera of render: (a named camera is one Tab away), so the mouse orbits at once
   config.camera.azimuth_deg = scenario.render.azimuth_deg;
   config.camera.elevation_deg = scenario.render.elevation_deg;
@@ -325,7 +329,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   std::unique_ptr<ViewerWindow> window;
   if (options.view) {
     live = std::make_unique<LiveView>();
-    window = OpenViewer(*model, live.get());
+    window = OpenViewer(*model, options, live.get());
   }
 
   CreatedFolders folders;

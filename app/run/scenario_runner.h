@@ -56,6 +56,9 @@ struct RunOptions {
   /// only; a scene the viewer cannot open (no display) is a ViewerError before anything is
   /// written.
   bool view{false};
+  int view_width{960};  ///< the window's size [screen pixels] (--view-size)
+  int view_height{540};
+  double view_max_fps{60.0};  ///< the window's frame-rate cap (--view-fps)
   /// The pace of a simulated run on the wall clock (--speed), simulated s per wall s; +inf: as
   /// fast as it can. NaN: unpaced, or 1 with `view`. A live device always runs at 1.
   double speed{std::numeric_limits<double>::quiet_NaN()};

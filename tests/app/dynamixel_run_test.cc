@@ -93,7 +93,7 @@ TEST(DynamixelRunTest, AHardwareRunOnTheEmulatedBusWritesWhatASimulatedRunWrites
   const std::string summary = Slurp(hw_out + "/summary.json");
   // the same figures, plus the wall-clock pacer's group that every live run has
   std::vector<std::string> live = Keys(Slurp(sim_out + "/summary.json"));
-  live.insert(std::find(live.begin(), live.end(), "warnings"), {"pacer", "overruns"});
+  live.insert(std::find(live.begin(), live.end(), "warnings"), {"pacer", "overruns", "realtime"});
   EXPECT_EQ(Keys(summary), live);
   EXPECT_EQ(Number(summary, "ticks"), 300.0);
   // paced on the wall clock: the run cannot be faster than real time

@@ -117,8 +117,8 @@ TEST(ScenarioLoaderTest, BadInputNamesFileLineColumnAndKey) {
   EXPECT_EQ(ErrorOf("haptics: {max_force_n: lots}\n"),
             "bad.yaml:1:24: haptics.max_force_n: expected a number in (0, 100], got 'lots'");
   EXPECT_EQ(ErrorOf("master: {source: keyboard}\n"),
-            "bad.yaml:1:18: master.source: expected one of synthetic, recorded, touch, udp, got "
-            "'keyboard'");
+            "bad.yaml:1:18: master.source: expected one of synthetic, recorded, touch, udp, mouse, "
+            "got 'keyboard'");
   EXPECT_EQ(ErrorOf("mapping: {offset_m: [0, 0]}\n"),
             "bad.yaml:1:21: mapping.offset_m: expected a list of 3 numbers");
   EXPECT_EQ(ErrorOf("master: {source: recorded, recorded: {file: nowhere.csv}}\n").substr(0, 79),

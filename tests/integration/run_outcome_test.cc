@@ -10,6 +10,7 @@
 #include "app/model/source_tree.h"
 #include "app/run/figure_catalog.h"
 #include "app/run/scenario_runner.h"
+#include "app/run/tick_sinks.h"
 #include "app/run/video_recording.h"
 #include "app/scenario/scenario_loader.h"
 #include "tests/support/temp_file.h"
@@ -147,6 +148,8 @@ TEST(RunOutcomeTest, ExpectAcceptsExactlyTheFiguresARunCanWrite) {
   } else {
     for (const std::string name : {"render.frames", "render.fps"}) written.insert(name);
   }
+  // the viewer's figures need a window: tests/viewer checks a viewed run writes them
+  for (const std::string& name : ViewerSink::FigureNames()) written.insert(name);
   const std::vector<std::string>& catalog = FigureCatalog();
   EXPECT_EQ(written, std::set<std::string>(catalog.begin(), catalog.end()));
 

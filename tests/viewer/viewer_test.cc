@@ -169,7 +169,10 @@ TEST_F(ViewerTest, AViewedRunKeepsRealTimeWithFewOverruns) {
   EXPECT_EQ(Figure(summary, "ticks"), 5000.0);
   // under 0.1 % of the ticks late (the README's benchmark measures the figure itself)
   EXPECT_LT(Figure(summary, "overruns"), 5.0) << summary;
+  // the viewer's figures: every one of ViewerSink::FigureNames()
   EXPECT_GT(Figure(summary, "frames"), 50.0) << summary;
+  EXPECT_GT(Figure(summary, "fps"), 10.0) << summary;
+  EXPECT_EQ(Figure(summary, "paused_s"), 0.0) << summary;
 }
 
 TEST_F(ViewerTest, ClosingTheWindowEndsTheRunWithItsOutputsComplete) {
