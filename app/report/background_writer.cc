@@ -19,7 +19,8 @@ void BackgroundWriter::Append(const char* data, std::size_t size) {
 void BackgroundWriter::HandOver() {
   std::vector<char> next;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::unique_lock<std::mutex> lock(mutex_);
+    drained_.wait(lock, [this] { return full_.size() < kMaxQueuedChunks; });
     full_.push_back(std::move(current_));
     if (!spare_.empty()) {
       next = std::move(spare_.back());
@@ -46,6 +47,7 @@ void BackgroundWriter::WriteQueued() {
     lock.lock();
     if (!ok) failed_ = true;
     spare_.push_back(std::move(chunk));
+    drained_.notify_one();
   }
 }
 

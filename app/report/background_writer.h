@@ -6,8 +6,9 @@
 ///
 /// Contract
 /// - One producer thread calls Append; Finish may be called from it afterwards (or the
-///   destructor does). Append never performs I/O and never waits for the writer thread; it only
-///   allocates when every spare chunk is queued (the disk is slower than the producer).
+///   destructor does). Append never performs I/O; it allocates only while the writer is behind,
+///   and waits only when kMaxQueuedChunks (16 MB) are queued — a disk slower than the run itself
+///   (a run at --speed max), where back-pressure is right and unbounded memory is not.
 /// - The bytes reach the file in the order appended. Finish writes what is left, flushes the
 ///   stream and joins the thread; it returns false if any write failed (the rest is dropped
 ///   once one fails). The FILE* stays open and owned by the caller.
@@ -34,6 +35,7 @@ class BackgroundWriter {
 
  private:
   static constexpr std::size_t kChunkBytes = 256 * 1024;
+  static constexpr std::size_t kMaxQueuedChunks = 64;
   void HandOver();  // queues the current chunk and takes a spare one
   void WriteQueued();  // the writer thread
 
@@ -41,7 +43,8 @@ class BackgroundWriter {
   std::vector<char> current_;  // the producer's chunk
 
   std::mutex mutex_;
-  std::condition_variable queued_;
+  std::condition_variable queued_;   // the writer waits for a chunk
+  std::condition_variable drained_;  // the producer waits for room
   std::deque<std::vector<char>> full_;   // guarded by mutex_
   std::vector<std::vector<char>> spare_;  // guarded by mutex_
   bool finishing_{false};                 // guarded by mutex_
