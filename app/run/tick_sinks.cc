@@ -259,6 +259,18 @@ void ProgressSink::Finish(RunReport* /*report*/) {
 void DeviceSink::Finish(RunReport* report) {
   const Figures figures = session_->DeviceFigures();
   Append(figures, report);
+  const double overruns = FigureValue(figures, "pacer.overruns");
+  if (std::isfinite(overruns) && overruns > kOverrunWarningFraction * ticks_) {
+    std::string warning = "pacer: " + Format("%.0f", overruns) + " of " +
+                          Format("%.0f", static_cast<double>(ticks_)) +
+                          " ticks more than 1 ms late";
+    if (FigureValue(figures, "pacer.realtime") == 0.0) {
+      warning +=
+          "; the loop ran without real-time scheduling (grant rtprio, e.g. "
+          "/etc/security/limits.conf: @realtime - rtprio 20, or run as root)";
+    }
+    report->warnings.push_back(warning);
+  }
   const double received = FigureValue(figures, "udp.received");
   if (received == 0.0) {
     const UdpStylusConfig& udp = session_->model().scenario().master.udp;

@@ -13,7 +13,8 @@
 ///   VideoSink        video.mp4 (render.frames, render.fps); encoded by Complete()
 ///   ProgressSink     a progress line on a terminal; no figures
 ///   DeviceSink       the live devices' figures (Session::DeviceFigureNames) and the input that
-///                    never arrived (a UDP stylus with no sender)
+///                    never arrived (a UDP stylus with no sender); warns when more than
+///                    kOverrunWarningFraction of a paced run's ticks were late
 ///   ViewerSink       the tick as a ViewFrame for the viewer window (viewer.frames, viewer.fps,
 ///                    viewer.paused_s)
 ///
@@ -41,6 +42,8 @@ namespace teleop::app {
 
 /// A run with more stale ticks than this says so (summary warnings, the screen).
 inline constexpr double kStaleWarningFraction = 0.05;
+/// A paced run with more ticks than this more than 1 ms late says so.
+inline constexpr double kOverrunWarningFraction = 0.001;
 
 class ClockSink final : public TickSink {
  public:
@@ -170,12 +173,13 @@ class ProgressSink final : public TickSink {
 class DeviceSink final : public TickSink {
  public:
   explicit DeviceSink(const Session* session) : session_(session) {}
-  void OnTick(const TickView& /*tick*/) override {}
+  void OnTick(const TickView& /*tick*/) override { ++ticks_; }
   void Finish(RunReport* report) override;
   static const std::vector<std::string>& FigureNames() { return Session::DeviceFigureNames(); }
 
  private:
   const Session* session_;
+  long ticks_{0};
 };
 
 class ViewerSink final : public TickSink {

@@ -167,12 +167,18 @@ TEST_F(ViewerTest, AViewedRunKeepsRealTimeWithFewOverruns) {
   const std::string summary = ReadWholeFile(out + "/summary.json");
   EXPECT_NEAR(Figure(summary, "real_time_factor"), 1.0, 0.01) << summary;
   EXPECT_EQ(Figure(summary, "ticks"), 5000.0);
-  // under 0.1 % of the ticks late (the README's benchmark measures the figure itself)
-  EXPECT_LT(Figure(summary, "overruns"), 5.0) << summary;
   // the viewer's figures: every one of ViewerSink::FigureNames()
   EXPECT_GT(Figure(summary, "frames"), 50.0) << summary;
   EXPECT_GT(Figure(summary, "fps"), 10.0) << summary;
   EXPECT_EQ(Figure(summary, "paused_s"), 0.0) << summary;
+  // under 0.1 % of the ticks late (the README's benchmark measures the figure itself) needs the
+  // loop under real-time scheduling; a machine that grants none is told so by the run's warning
+  if (Figure(summary, "realtime") != 1.0) {
+    EXPECT_NE(summary.find("without real-time scheduling"), std::string::npos) << summary;
+    GTEST_SKIP() << "no real-time scheduling here (CAP_SYS_NICE or rtprio): overruns "
+                 << Figure(summary, "overruns") << " of 5000 not judged";
+  }
+  EXPECT_LT(Figure(summary, "overruns"), 5.0) << summary;
 }
 
 TEST_F(ViewerTest, ClosingTheWindowEndsTheRunWithItsOutputsComplete) {
@@ -205,7 +211,9 @@ TEST_F(ViewerTest, SpacePausesTheRunAndTheTimePausedIsReported) {
   const std::string summary = ReadWholeFile(out + "/summary.json");
   EXPECT_EQ(Figure(summary, "ticks"), 3000.0);  // all of them: a pause loses none
   EXPECT_GT(Figure(summary, "paused_s"), 1.0) << summary;
-  EXPECT_LT(Figure(summary, "overruns"), 5.0) << summary;  // the pause is not an overrun
+  // the pause is not an overrun: counted as late it would add some 1,500 (a machine without
+  // real-time scheduling has a few hundred of its own, see AViewedRunKeepsRealTime...)
+  EXPECT_LT(Figure(summary, "overruns"), 750.0) << summary;
 }
 
 TEST_F(ViewerTest, AMouseSessionRecordsATraceThatReplaysIt) {
