@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <filesystem>
 #include <thread>
@@ -198,6 +199,18 @@ TEST_F(ViewerTest, ClosingTheWindowEndsTheRunWithItsOutputsComplete) {
     EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
   }
   EXPECT_NE(ReadWholeFile(dir_ + "/stdout").find("interrupted after"), std::string::npos);
+}
+
+TEST_F(ViewerTest, CtrlCEndsAViewedRunAndClosesTheWindow) {
+  const std::string out = dir_ + "/out";
+  const unsigned long window = Start({BoxPress(), "--out", out, "--until-stopped"});
+  ASSERT_NE(window, 0u) << Stderr();
+  Sleep(1.0);
+  kill(pid_, SIGINT);
+  EXPECT_EQ(Exit(), 130) << Stderr();
+  EXPECT_FALSE(testing::WindowExists(window));
+  EXPECT_NE(ReadWholeFile(out + "/summary.json").find("\"interrupted\": true"), std::string::npos);
+  EXPECT_NE(ReadWholeFile(dir_ + "/stdout").find("stopped after"), std::string::npos);
 }
 
 TEST_F(ViewerTest, SpacePausesTheRunAndTheTimePausedIsReported) {
