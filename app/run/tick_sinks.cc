@@ -302,7 +302,6 @@ ViewerSink::ViewerSink(LiveView* live, const MujocoWorld* world, const Eigen::Ma
   }
   frame_.nq = world->model().nq;
   frame_.max_force_n = max_force_n;
-  if (live_->pacer != nullptr) frame_.speed = live_->pacer->speed();
 }
 
 void ViewerSink::CopyWorld() {
@@ -330,10 +329,7 @@ void ViewerSink::OnTick(const TickView& tick) {
   Copy3(R_BD_ * tick.out->f_D, frame_.f_feedback_B);
   frame_.feedback_n = tick.out->f_D.norm();
   frame_.clutch = tick.sample->clutch;
-  if (const WallClockPacer* pacer = live_->pacer) {
-    frame_.overruns = pacer->overruns();
-    frame_.paused = pacer->paused();
-  }
+  if (const WallClockPacer* pacer = live_->pacer) frame_.overruns = pacer->overruns();
   const Clock::time_point now = Clock::now();
   const double window_s = std::chrono::duration<double>(now - window_start_).count();
   if (window_s >= kRealTimeWindowS) {

@@ -26,9 +26,8 @@ struct ViewFrame {
   bool clutch{false};        ///< the stylus's clutch is held: the target stays put
 
   double real_time_factor{0.0};  ///< simulated over wall time, over the last half second
-  long overruns{0};              ///< ticks the pacer found more than 1 ms late
-  bool paused{false};
-  double speed{1.0};  ///< the pace asked for (simulated s per wall s); +inf: as fast as it can
+  long overruns{0};              ///< ticks the pacer found more than 1 ms late (the pacer's
+                                 ///< overruns() is the loop thread's alone)
 };
 
 }  // namespace teleop::app

@@ -247,23 +247,27 @@ void ViewerWindow::Impl::DrawFrame() {
 }
 
 void ViewerWindow::Impl::DrawOverlay(const mjrRect& viewport) {
-  const bool paused = live->pacer != nullptr ? live->pacer->paused() : frame.paused;
+  // the pace is the pacer's own (a viewed run always has one)
+  const WallClockPacer* pacer = live->pacer;
+  const bool paused = pacer != nullptr && pacer->paused();
   char speed[32];
-  if (std::isinf(frame.speed)) {
+  if (pacer == nullptr) {
+    std::snprintf(speed, sizeof(speed), "-");
+  } else if (std::isinf(pacer->speed())) {
     std::snprintf(speed, sizeof(speed), "max");
   } else {
-    std::snprintf(speed, sizeof(speed), "%gx", frame.speed);
+    std::snprintf(speed, sizeof(speed), "%gx", pacer->speed());
   }
   char labels[160];
   char values[160];
-  std::snprintf(labels, sizeof(labels), "time\ncontact\nfeedback\nreal time\noverruns\nspeed%s%s",
-                live->mouse != nullptr ? "\nclutch" : "", paused ? "\nPAUSED" : "");
-  const char* clutch = "";
-  if (live->mouse != nullptr) clutch = live->mouse->Current().clutch ? "\non" : "\noff";
+  std::snprintf(labels, sizeof(labels),
+                "time\ncontact\nfeedback\nreal time\noverruns\nspeed\nclutch%s",
+                paused ? "\nPAUSED" : "");
+  // the clutch as the loop saw it (the mouse's C key, the Touch's button 1)
   const double f_contact_n = Vec(frame.f_contact_B).norm();
-  std::snprintf(values, sizeof(values), "%.3f s\n%.2f N\n%.2f N\n%.2fx\n%ld\n%s%s", frame.t_s,
+  std::snprintf(values, sizeof(values), "%.3f s\n%.2f N\n%.2f N\n%.2fx\n%ld\n%s\n%s", frame.t_s,
                 f_contact_n, frame.feedback_n, frame.real_time_factor, frame.overruns, speed,
-                clutch);
+                frame.clutch ? "on" : "off");
   mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, labels, values, &context);
 
   const char* help =

@@ -61,3 +61,9 @@ target_link_libraries(interaction_bench PRIVATE teleop_app benchmark::benchmark 
 # a 10,000-run study expanded and checked (issue bar: in seconds):  build/tests/bench/study_bench
 add_executable(study_bench study_bench.cc)
 target_link_libraries(study_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+
+# the latency from the Touch's servo callback to its rendered force, the real backend against the
+# OpenHaptics emulator with the simulated arm in the loop:  build/tests/bench/touch_latency_bench
+add_executable(touch_latency_bench touch_latency_bench.cc
+  ${PROJECT_SOURCE_DIR}/app/hardware/touch_device.cc)
+target_link_libraries(touch_latency_bench PRIVATE teleop_app openhaptics_emulator teleop_warnings)
