@@ -12,21 +12,31 @@ BackgroundWriter::BackgroundWriter(std::FILE* file) : file_(file) {
 BackgroundWriter::~BackgroundWriter() { Finish(); }
 
 void BackgroundWriter::Append(const char* data, std::size_t size) {
-  if (current_.size() + size > current_.capacity() && !current_.empty()) HandOver();
+  if (current_.size() + size > kChunkBytes && !current_.empty()) {
+    // the writer thread may hold the lock while the scheduler runs something else: a real-time
+    // producer that waited for it would inherit that wait (priority inversion), so it tries and
+    // goes on filling a longer chunk instead; only a chunk grown far past its size insists
+    const bool insist = current_.size() + size > kMaxChunkGrowth * kChunkBytes;
+    std::unique_lock<std::mutex> lock(mutex_, std::defer_lock);
+    if (insist) {
+      lock.lock();
+    } else {
+      lock.try_lock();
+    }
+    if (lock.owns_lock()) HandOver(&lock);
+  }
   current_.insert(current_.end(), data, data + size);
 }
 
-void BackgroundWriter::HandOver() {
+void BackgroundWriter::HandOver(std::unique_lock<std::mutex>* lock) {
   std::vector<char> next;
-  {
-    std::unique_lock<std::mutex> lock(mutex_);
-    drained_.wait(lock, [this] { return full_.size() < kMaxQueuedChunks; });
-    full_.push_back(std::move(current_));
-    if (!spare_.empty()) {
-      next = std::move(spare_.back());
-      spare_.pop_back();
-    }
+  drained_.wait(*lock, [this] { return full_.size() < kMaxQueuedChunks; });
+  full_.push_back(std::move(current_));
+  if (!spare_.empty()) {
+    next = std::move(spare_.back());
+    spare_.pop_back();
   }
+  lock->unlock();
   queued_.notify_one();
   next.clear();
   if (next.capacity() < kChunkBytes) next.reserve(kChunkBytes);
@@ -54,9 +64,12 @@ void BackgroundWriter::WriteQueued() {
 bool BackgroundWriter::Finish() {
   if (!finished_) {
     finished_ = true;
-    if (!current_.empty()) HandOver();
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (!current_.empty()) {
+        HandOver(&lock);
+        lock.lock();
+      }
       finishing_ = true;
     }
     queued_.notify_one();

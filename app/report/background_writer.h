@@ -6,9 +6,12 @@
 ///
 /// Contract
 /// - One producer thread calls Append; Finish may be called from it afterwards (or the
-///   destructor does). Append never performs I/O; it allocates only while the writer is behind,
-///   and waits only when kMaxQueuedChunks (16 MB) are queued — a disk slower than the run itself
-///   (a run at --speed max), where back-pressure is right and unbounded memory is not.
+///   destructor does). Append never performs I/O. It hands a full chunk over only if the lock is
+///   free at once (try_lock: a real-time producer must not wait for a writer thread the
+///   scheduler has put aside), else it goes on filling a longer chunk; it allocates only then or
+///   while the writer is behind, and waits only when a chunk has grown to kMaxChunkGrowth times
+///   its size or kMaxQueuedChunks (16 MB) are queued — a disk slower than the run itself (a run
+///   at --speed max), where back-pressure is right and unbounded memory is not.
 /// - The bytes reach the file in the order appended. Finish writes what is left, flushes the
 ///   stream and joins the thread; it returns false if any write failed (the rest is dropped
 ///   once one fails). The FILE* stays open and owned by the caller.
@@ -36,7 +39,9 @@ class BackgroundWriter {
  private:
   static constexpr std::size_t kChunkBytes = 256 * 1024;
   static constexpr std::size_t kMaxQueuedChunks = 64;
-  void HandOver();  // queues the current chunk and takes a spare one
+  static constexpr std::size_t kMaxChunkGrowth = 8;
+  // queues the current chunk and takes a spare one; `lock` holds mutex_ and is released
+  void HandOver(std::unique_lock<std::mutex>* lock);
   void WriteQueued();  // the writer thread
 
   std::FILE* file_;
