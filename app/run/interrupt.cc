@@ -4,10 +4,12 @@ namespace teleop::app {
 namespace {
 
 // the one flag a signal may touch
-volatile std::sig_atomic_t g_interrupts = 0;
+std::atomic<int> g_interrupts{0};
+static_assert(std::atomic<int>::is_always_lock_free, "the handler needs a lock-free atomic");
 
 extern "C" void CountInterrupt(int /*signal*/) {
-  if (g_interrupts < 1000) g_interrupts = g_interrupts + 1;
+  const int count = g_interrupts.load();
+  if (count < 1000) g_interrupts.store(count + 1);
 }
 
 }  // namespace
@@ -21,6 +23,6 @@ void InstallInterruptHandler() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-const volatile std::sig_atomic_t* InterruptCount() { return &g_interrupts; }
+const std::atomic<int>* InterruptCount() { return &g_interrupts; }
 
 }  // namespace teleop::app

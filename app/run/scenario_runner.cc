@@ -168,7 +168,7 @@ RunReport RunFiguresOnly(const std::shared_ptr<const RigModel>& model) {
 // loop ends; closing it first, or a signal, stops the loop at its next tick.
 RunReport RunViewed(Session* session, const std::vector<TickSink*>& sinks, LiveView* live,
                     std::unique_ptr<ViewerWindow> window,
-                    const volatile std::sig_atomic_t* interrupts) {
+                    const std::atomic<int>* interrupts) {
   live->pacer = session->pacer();
   live->mouse = session->mouse();
   RunReport report;
@@ -228,7 +228,7 @@ std::unique_ptr<ViewerWindow> OpenViewer(const RigModel& model, const RunOptions
 bool HasBound(double bound) { return std::isfinite(bound) && std::abs(bound) < 1e300; }
 
 RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
-                   const volatile std::sig_atomic_t* interrupts,
+                   const std::atomic<int>* interrupts,
                    const std::atomic<bool>* stop_requested) {
   const Scenario& scenario = session->model().scenario();
   TeleopPipeline& pipeline = session->pipeline();

@@ -50,7 +50,7 @@ struct RunOptions {
   /// A signal count (app/run/interrupt.h), read once per tick: above 0 the run stops at the next
   /// tick and finishes as interrupted; at 2 or more the video and plots still to do are dropped.
   /// Null: not interruptible.
-  const volatile std::sig_atomic_t* interrupts{nullptr};
+  const std::atomic<int>* interrupts{nullptr};
   /// A live window on the run (app/viewer/viewer_window.h): the tick loop runs in its own thread
   /// while the window draws on this one; closing it ends the run as a signal does. Simulation
   /// only; a scene the viewer cannot open (no display) is a ViewerError before anything is
@@ -92,7 +92,7 @@ struct RunResult {
 /// `interrupts` or `stop_requested` (the viewer's window closed) ends it at the next tick, as an
 /// interrupted run. Throws DeviceError if the arm fails (it holds first).
 RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
-                   const volatile std::sig_atomic_t* interrupts = nullptr,
+                   const std::atomic<int>* interrupts = nullptr,
                    const std::atomic<bool>* stop_requested = nullptr);
 
 /// Runs `scenario` (and its variants). Throws ScenarioError, ModelError, MujocoLoadError,

@@ -157,7 +157,7 @@ int DefaultJobs() {
 }
 
 StudyRunFunction TeleopStudyRun(const Study& study, const StudyScenarios& scenarios,
-                                KeepOutputs keep, const volatile std::sig_atomic_t* interrupts) {
+                                KeepOutputs keep, const std::atomic<int>* interrupts) {
   return [&study, &scenarios, keep, interrupts](const StudyRun& run, const std::string& run_dir,
                                                 std::string* message) -> int {
     try {

@@ -13,6 +13,7 @@
 /// far are written. --resume skips the runs that are complete (study_results.h), so a re-run after
 /// an interruption or a crash does only what is left.
 
+#include <atomic>
 #include <csignal>
 #include <cstddef>
 #include <functional>
@@ -49,7 +50,7 @@ using StudyRunFunction =
 
 /// The real run: StudyRunScenario, then RunScenario into `run_dir` with `keep`'s outputs.
 StudyRunFunction TeleopStudyRun(const Study& study, const StudyScenarios& scenarios,
-                                KeepOutputs keep, const volatile std::sig_atomic_t* interrupts);
+                                KeepOutputs keep, const std::atomic<int>* interrupts);
 
 struct LocalLaunchOptions {
   std::string root;  ///< the results folder
@@ -61,7 +62,7 @@ struct LocalLaunchOptions {
   std::string label;                ///< the study's name, on the progress line
   std::ostream* progress{nullptr};  ///< where the progress line goes, or null (--quiet)
   bool terminal{false};             ///< progress is a terminal: one line redrawn in place
-  const volatile std::sig_atomic_t* interrupts{nullptr};
+  const std::atomic<int>* interrupts{nullptr};
   /// Called in the launcher with the run's index once its result.json is written, while the
   /// other runs go on (e.g. to collect its row then rather than after the last run).
   std::function<void(std::size_t)> on_recorded;

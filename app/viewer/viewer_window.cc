@@ -62,7 +62,7 @@ struct ViewerWindow::Impl {
   ~Impl();
   // everything the constructor promises; on a throw, ~Impl frees what was made
   void Open();
-  bool Run(const volatile std::sig_atomic_t* interrupts);
+  bool Run(const std::atomic<int>* interrupts);
 
   void DrawFrame();
   void DrawOverlay(const mjrRect& viewport);
@@ -185,7 +185,7 @@ void ViewerWindow::Impl::Open() {
                         [](GLFWwindow* w, double, double yoffset) { From(w)->OnScroll(yoffset); });
 }
 
-bool ViewerWindow::Impl::Run(const volatile std::sig_atomic_t* interrupts) {
+bool ViewerWindow::Impl::Run(const std::atomic<int>* interrupts) {
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(1.0 / config.max_fps));
@@ -389,7 +389,7 @@ ViewerWindow::ViewerWindow(const mjModel& model, const ViewerConfig& config, Liv
 
 ViewerWindow::~ViewerWindow() = default;
 
-bool ViewerWindow::Run(const volatile std::sig_atomic_t* interrupts) {
+bool ViewerWindow::Run(const std::atomic<int>* interrupts) {
   return impl_->Run(interrupts);
 }
 

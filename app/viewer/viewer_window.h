@@ -20,6 +20,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <atomic>
 #include <csignal>
 #include <memory>
 #include <string>
@@ -63,7 +64,7 @@ class ViewerWindow {
   /// Draws and handles input until the loop finishes (live->loop_finished), the user closes the
   /// window (or presses Esc), or `interrupts` counts a signal. Closing or a signal sets
   /// live->stop_requested and releases a paused pacer. Returns true if the user closed it.
-  bool Run(const volatile std::sig_atomic_t* interrupts);
+  bool Run(const std::atomic<int>* interrupts);
 
  private:
   struct Impl;

@@ -14,6 +14,6 @@ ViewerWindow::ViewerWindow(const mjModel&, const ViewerConfig&, LiveView*) {
 }
 ViewerWindow::~ViewerWindow() = default;
 // unreachable: no window is ever constructed in this build
-bool ViewerWindow::Run(const volatile std::sig_atomic_t*) { return false; }
+bool ViewerWindow::Run(const std::atomic<int>*) { return false; }
 
 }  // namespace teleop::app

@@ -51,7 +51,7 @@ TEST(LiveRun, AnEndlessRunEndsWhenStoppedAsAnInterruptedOne) {
 TEST(LiveRun, ASignalEndsAnEndlessRunWithItsOutputsComplete) {
   Scenario scenario = Shipped("box_press", {"duration_s=.inf"});
   const std::string out = ::testing::TempDir() + "/live_run_signal";
-  volatile std::sig_atomic_t interrupts = 0;
+  std::atomic<int> interrupts{0};
   RunOptions options;
   options.out_dir = out;
   options.plots = false;

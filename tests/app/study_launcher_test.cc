@@ -177,7 +177,7 @@ TEST(StudyLauncher, AnInterruptedLauncherStartsNothingMore) {
   const FourRuns f;
   const std::string root = testing::TestTempDir() + "/study";
   fs::remove_all(root);
-  volatile std::sig_atomic_t interrupts = 1;
+  std::atomic<int> interrupts{1};
   LocalLaunchOptions options = Options(root);
   options.interrupts = &interrupts;
   const LocalLaunchReport report = LaunchLocally(
