@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <limits>
 #include <thread>
 
@@ -51,14 +52,21 @@ TEST(LiveRun, AnEndlessRunEndsWhenStoppedAsAnInterruptedOne) {
 TEST(LiveRun, ASignalEndsAnEndlessRunWithItsOutputsComplete) {
   Scenario scenario = Shipped("box_press", {"duration_s=.inf"});
   const std::string out = ::testing::TempDir() + "/live_run_signal";
+  std::filesystem::remove_all(out);
   std::atomic<int> interrupts{0};
   RunOptions options;
   options.out_dir = out;
   options.plots = false;
   options.speed = std::numeric_limits<double>::infinity();  // paced, but as fast as it can
   options.interrupts = &interrupts;
-  std::thread stopper([&interrupts] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // the signal comes once the loop runs: its log has grown by a chunk of the background writer
+  std::thread stopper([&interrupts, out] {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    std::error_code error;
+    while (std::chrono::steady_clock::now() < deadline &&
+           !(std::filesystem::file_size(out + "/log.csv.partial", error) > 100000 && !error)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
     interrupts = 1;
   });
   const RunResult result = RunScenario(scenario, options);

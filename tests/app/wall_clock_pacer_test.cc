@@ -122,12 +122,14 @@ TEST(WallClockPacer, ReleaseEndsAPauseForGood) {
 TEST(WallClockPacer, TheTimePausedIsTakenOutOfTheSchedule) {
   // at speed 1 a resumed loop would otherwise find every tick of the pause overdue
   WallClockPacer pacer(1.0);
-  pacer.WaitUntil(0.0);
-  pacer.SetPaused(true);
+  // the resuming thread exists before the clock starts (starting a thread may take a while)
   std::thread resume([&pacer] {
+    while (!pacer.paused()) std::this_thread::yield();
     std::this_thread::sleep_for(std::chrono::milliseconds(30));
     pacer.SetPaused(false);
   });
+  pacer.WaitUntil(0.0);
+  pacer.SetPaused(true);
   pacer.WaitUntil(0.001);  // held for the pause
   resume.join();
   EXPECT_GE(pacer.paused_s(), 0.025);
