@@ -3,8 +3,9 @@
 /// mouse instead of an operator's hand, for trying the chain without a Touch. The window moves
 /// the stylus tip in robot axes (what the camera shows); the stylus converts the motion into the
 /// device frame D with the scenario's mapping (Δp_D = R_BDᵀ·Δp_B / S, the inverse of the
-/// mapping's p_BE = R_BD·(S·p_DS) + p_BD) and keeps the tip within ±workspace_m of the origin on
-/// each axis of D, as a Touch's arms would.
+/// mapping's p_BE = R_BD·(S·p_DS) + p_BD) and keeps the tip within ±workspace_m of where it
+/// started on each axis of D: twice the Touch's own reach (its workspace is workspace_m wide),
+/// a bound that keeps the target near the arm without cramping a mouse.
 ///
 /// Threads: Move, MoveInRobotFrame, SetClutch, ToggleClutch and Current belong to the window's
 /// thread (the one producer); Read and WriteForce to the tick loop's (the one consumer). The
