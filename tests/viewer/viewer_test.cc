@@ -161,13 +161,24 @@ TEST_F(ViewerTest, AMouseDragMovesTheTargetTheArmFollowsAndTheClutchHoldsIt) {
   EXPECT_LT((target(last) - target(clutched - 1)).norm(), 1e-3);
 }
 
+// the late ticks of a paced 5-second box_press without the window: what the machine itself does
+double HeadlessOverruns(const std::string& dir) {
+  const testing::ChildResult control = testing::RunTeleopBinary(
+      {"run", BoxPress(), "--out", dir + "/out", "--quiet", "--no-plots", "--speed", "1", "--set",
+       "duration_s=5"},
+      dir);
+  return Figure(ReadWholeFile(dir + "/out/summary.json"), "overruns");
+}
+
 TEST_F(ViewerTest, AViewedRunKeepsRealTimeWithFewOverruns) {
-  // Up to five 5-second runs, one of which must be under 0.1 % late: this virtual machine
-  // stalls a real-time thread now and then for 10-20 ms (seen in about one run in four with the
-  // machine otherwise idle, and in runs of three in a row at busier times), which is 10-20 late
-  // ticks at once and not the loop's doing. A loop that waited for the window would be late on
-  // every frame, in every attempt.
+  // Up to five 5-second runs, one of which must be under 0.1 % late. This virtual machine stalls
+  // a real-time thread now and then for 10-20 ms, at busy times in run after run, with or without
+  // the window. So an attempt over the bar is followed by the same run without the window: if
+  // that is over the bar too, the machine cannot hold 1 kHz just then, and the window is not
+  // judged on that attempt; if it is not, the window made the loop late, and the test fails.
   const int kAttempts = 5;
+  int machine_late = 0;
+  std::string last;
   for (int attempt = 1; attempt <= kAttempts; ++attempt) {
     const std::string out = dir_ + "/out" + std::to_string(attempt);
     ASSERT_NE(Start({BoxPress(), "--out", out, "--set", "duration_s=5"}), 0u) << Stderr();
@@ -189,12 +200,19 @@ TEST_F(ViewerTest, AViewedRunKeepsRealTimeWithFewOverruns) {
     }
     const double overruns = Figure(summary, "overruns");
     if (overruns < 5.0) return;
-    if (attempt == kAttempts) {
-      ADD_FAILURE() << "every attempt had 5 or more of 5000 ticks late; the last: " << summary;
-    } else {
-      std::printf("attempt %d: %.0f of 5000 ticks late, again\n", attempt, overruns);
-    }
+    const double alone = HeadlessOverruns(dir_ + "/control" + std::to_string(attempt));
+    std::printf("attempt %d: %.0f of 5000 ticks late with the window, %.0f without\n", attempt,
+                overruns, alone);
+    if (alone >= 5.0) ++machine_late;
+    last = summary;
   }
+  if (machine_late == kAttempts) {
+    GTEST_SKIP() << "the machine itself was late on 5 or more of 5000 ticks without the window "
+                    "in every attempt; the window is not judged";
+  }
+  ADD_FAILURE() << "5 or more of 5000 ticks late with the window where the machine alone was "
+                   "not; the last: "
+                << last;
 }
 
 TEST_F(ViewerTest, ClosingTheWindowEndsTheRunWithItsOutputsComplete) {
