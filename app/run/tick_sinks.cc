@@ -318,13 +318,11 @@ void ViewerSink::Start(const RobotState& robot) {
 
 void ViewerSink::OnTick(const TickView& tick) {
   const double t = tick.t_s + tick.dt_s;
-  frame_.tick = tick.index;
   frame_.t_s = t;
   CopyWorld();
   frame_.has_target = true;
   Copy3(tick.out->X_BE_target.translation(), frame_.p_target_B);
   Copy3(tick.robot->X_BE.translation(), frame_.p_ee_B);
-  frame_.in_contact = tick.robot->in_contact;
   Copy3(tick.robot->f_contact_B, frame_.f_contact_B);
   Copy3(R_BD_ * tick.out->f_D, frame_.f_feedback_B);
   frame_.feedback_n = tick.out->f_D.norm();

@@ -31,9 +31,8 @@ namespace teleop::app {
 
 /// robot.backend: the simulated arm in MuJoCo, or the real one on a Dynamixel bus.
 enum class RobotBackendKind { kSim, kHardware };
-/// master.source: where the stylus samples come from.
-/// Where the stylus samples come from: a synthetic trace, a recorded one, the Touch, a UDP peer,
-/// or the viewer window's mouse (teleop run --view).
+/// master.source: where the stylus samples come from: a synthetic trace, a recorded one, the
+/// Touch, a UDP peer, or the viewer window's mouse (teleop run --view).
 enum class MasterSource { kSynthetic, kRecorded, kTouch, kUdp, kMouse };
 /// mapping.rotation: a named device-to-robot rotation, or mapping.matrix.
 enum class MappingRotation { kTouchToRobot, kIdentity, kMatrix };

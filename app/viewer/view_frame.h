@@ -10,7 +10,6 @@ struct ViewFrame {
   /// The most generalised coordinates a drawn scene may have (the arm, its fingers, the box).
   static constexpr int kMaxQpos = 64;
 
-  long tick{0};
   double t_s{0.0};  ///< simulated time the frame shows [s]
   int nq{0};
   double qpos[kMaxQpos]{};  ///< mjData::qpos of the loop's world after the tick
@@ -18,7 +17,6 @@ struct ViewFrame {
   bool has_target{false};
   double p_target_B[3]{};  ///< the mapped target [m]
   double p_ee_B[3]{};      ///< the measured end effector [m]
-  bool in_contact{false};
   double f_contact_B[3]{};   ///< force of the box on the arm [N]
   double f_feedback_B[3]{};  ///< the rendered stylus force, in robot axes (R_BD·f_D) [N]
   double feedback_n{0.0};    ///< |f_D|, what the operator's hand feels [N]
