@@ -58,16 +58,24 @@ TEST(SweepCommand, ASuiteIsItsScenariosAsTheyAre) {
             "0001  free_motion  3\n");
 }
 
-TEST(SweepCommand, StudiesRefuseTheRealArmAndLiveStyluses) {
+TEST(SweepCommand, StudiesRefuseTheRealArmLiveStylusesAndEndlessRuns) {
   testing::CliResult r =
       RunTeleop({"sweep", Scenario("box_press"), "--set", "robot.backend=hardware", "--dry-run"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("robot.backend: hardware; a study runs in the simulation"),
             std::string::npos)
       << r.err;
-  r = RunTeleop({"sweep", Scenario("box_press"), "--set", "master.source=udp", "--dry-run"});
+  for (const char* source : {"master.source=udp", "master.source=mouse"}) {
+    r = RunTeleop({"sweep", Scenario("box_press"), "--set", source, "--dry-run"});
+    EXPECT_EQ(r.code, 2) << source;
+    EXPECT_NE(r.err.find("master.source: a live device"), std::string::npos) << r.err;
+  }
+  // and a run that only ends when stopped
+  r = RunTeleop({"sweep", Scenario("box_press"), "--set", "duration_s=.inf", "--dry-run"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("master.source: a live device"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("duration_s: .inf runs until stopped; a study's runs must end"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(SweepCommand, BadLauncherOptionsAreExit2) {
