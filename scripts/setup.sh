@@ -32,6 +32,14 @@ packages=(
   # tests/support/slurm_cluster.sh starts munged, slurmctld and slurmd itself (no systemd needed;
   # apt does not start them in containers, where policy-rc.d refuses it)
   slurm-wlm munge
+  # the run's MCAP (app/report/mcap_writer): its chunks are compressed with zstd or lz4
+  libzstd-dev liblz4-dev
+  # the run's and the study's report.html inline Chart.js from Debian; the browser tests load
+  # the reports in headless Chromium
+  libjs-chart.js chromium
+  # the independent readers of the outputs (tests/js: Foxglove's MCAP and ROS 2 packages, from
+  # the npm registry with a committed lock file)
+  nodejs
 )
 
 missing=()
@@ -40,9 +48,27 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+# npm: Debian's package, unless the installed Node.js brings its own (NodeSource's nodejs
+# conflicts with Debian's npm)
+if ! command -v npm >/dev/null 2>&1; then missing+=(npm); fi
+
+# the JavaScript test readers, installed exactly as tests/js/package-lock.json pins them; again
+# only when the lock file changed since the last install
+install_js() {
+  local dir
+  dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/js"
+  if [ -f "$dir/node_modules/.package-lock.json" ] &&
+    [ "$dir/node_modules/.package-lock.json" -nt "$dir/package-lock.json" ]; then
+    echo "setup: tests/js packages present"
+    return
+  fi
+  echo "setup: installing tests/js packages (npm ci)"
+  (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+}
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} packages present"
+  install_js
   exit 0
 fi
 
@@ -57,3 +83,4 @@ echo "setup: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_js
