@@ -1,0 +1,101 @@
+#include "app/report/series_decimation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace teleop::app {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// `b` (the later column) folded into `a`: the lower minimum, the higher maximum, the earlier on ties
+void Fold(const SeriesDecimator::Column& b, SeriesDecimator::Column* a) {
+  a->t_last = b.t_last;
+  if (!std::isnan(b.min) && (std::isnan(a->min) || b.min < a->min)) {
+    a->min = b.min;
+    a->t_min = b.t_min;
+  }
+  if (!std::isnan(b.max) && (std::isnan(a->max) || b.max > a->max)) {
+    a->max = b.max;
+    a->t_max = b.t_max;
+  }
+}
+
+}  // namespace
+
+SeriesDecimator::SeriesDecimator(std::size_t max_columns)
+    : max_columns_(std::max<std::size_t>(2, max_columns)) {
+  columns_.reserve(max_columns_);
+}
+
+void SeriesDecimator::Add(double t, double value) {
+  const bool finite = std::isfinite(value);
+  Column sample{t, t, t, finite ? value : kNaN, t, finite ? value : kNaN};
+  ++samples_;
+  if (!columns_.empty() && in_last_ < width_) {
+    Fold(sample, &columns_.back());
+    ++in_last_;
+    return;
+  }
+  if (columns_.size() == max_columns_) MergePairs();
+  if (!columns_.empty() && in_last_ < width_) {
+    Fold(sample, &columns_.back());
+    ++in_last_;
+    return;
+  }
+  columns_.push_back(sample);
+  in_last_ = 1;
+}
+
+void SeriesDecimator::MergePairs() {
+  // every column is full here (the last one too): pairs become columns of twice the width
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < columns_.size(); i += 2, ++out) {
+    Column merged = columns_[i];
+    if (i + 1 < columns_.size()) Fold(columns_[i + 1], &merged);
+    columns_[out] = merged;
+  }
+  // an odd count leaves the last merged column half full
+  in_last_ = columns_.size() % 2 == 1 ? width_ : 2 * width_;
+  columns_.resize(out);
+  width_ *= 2;
+}
+
+std::vector<SeriesDecimator::Point> SeriesDecimator::Points() const {
+  std::vector<Point> points;
+  points.reserve(2 * columns_.size());
+  for (const Column& c : columns_) {
+    if (std::isnan(c.min)) {
+      points.push_back({c.t_first, kNaN});
+    } else if (c.t_min == c.t_max) {
+      points.push_back({c.t_min, c.min});
+    } else if (c.t_min < c.t_max) {
+      points.push_back({c.t_min, c.min});
+      points.push_back({c.t_max, c.max});
+    } else {
+      points.push_back({c.t_max, c.max});
+      points.push_back({c.t_min, c.min});
+    }
+  }
+  return points;
+}
+
+std::vector<std::pair<double, double>> IntervalsAbove(
+    const std::vector<SeriesDecimator::Column>& columns, double threshold) {
+  std::vector<std::pair<double, double>> intervals;
+  bool open = false;
+  for (const SeriesDecimator::Column& c : columns) {
+    const bool above = !std::isnan(c.max) && c.max > threshold;
+    if (above && open) {
+      intervals.back().second = c.t_last;
+    } else if (above) {
+      intervals.emplace_back(c.t_first, c.t_last);
+    }
+    open = above;
+  }
+  return intervals;
+}
+
+}  // namespace teleop::app

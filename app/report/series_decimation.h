@@ -1,0 +1,65 @@
+#pragma once
+/// Min/max decimation of a time series for plotting ("one pixel column, its lowest and highest
+/// sample"), streaming: samples arrive one at a time, the series' length is not known in advance,
+/// and the memory held is O(max_columns), never O(samples).
+///
+/// The samples are grouped into consecutive *columns* of `width` samples each (the last one may be
+/// shorter). A column keeps its first and last time, and its lowest and highest finite value with
+/// the time of each (the earliest on ties). Starting at width 1, whenever a new column would make
+/// more than `max_columns` columns, neighbouring columns are merged pairwise and the width doubles;
+/// merging keeps the lower minimum and the higher maximum, so no peak is ever lost. At the end there
+/// are between max_columns / 2 and max_columns columns (fewer only for a series shorter than
+/// that), each column of `width` samples, and Points() gives per column its minimum and maximum in
+/// time order (one point when they are the same sample). A series of at most 2 · max_columns
+/// samples is therefore kept whole.
+///
+/// Non-finite values are not plotted: a column whose values are all non-finite gives one point
+/// with a NaN value (a gap in the line). Times must not decrease (a log's t).
+
+#include <cstddef>
+#include <vector>
+
+namespace teleop::app {
+
+class SeriesDecimator {
+ public:
+  struct Point {
+    double t;
+    double value;  ///< NaN: a gap
+  };
+  struct Column {
+    double t_first, t_last;
+    double t_min, min;  ///< min: NaN if the column had no finite value
+    double t_max, max;
+  };
+
+  /// `max_columns` ≥ 2 (smaller is taken as 2).
+  explicit SeriesDecimator(std::size_t max_columns);
+
+  void Add(double t, double value);
+
+  /// The columns so far, in time order.
+  const std::vector<Column>& columns() const { return columns_; }
+  /// Samples per column (the last column may hold fewer).
+  std::size_t width() const { return width_; }
+  std::size_t samples() const { return samples_; }
+  /// Per column its minimum and maximum in time order; the NaN point of an all-non-finite column.
+  std::vector<Point> Points() const;
+
+ private:
+  void MergePairs();
+
+  std::size_t max_columns_;
+  std::size_t width_{1};
+  std::size_t in_last_{0};  // samples in the last column
+  std::size_t samples_{0};
+  std::vector<Column> columns_;
+};
+
+/// The time intervals [begin, end] over which `columns` (of an indicator series, e.g. contact/in)
+/// has a maximum above `threshold`, neighbouring columns joined into one interval, each interval
+/// from its first column's first time to its last column's last time.
+std::vector<std::pair<double, double>> IntervalsAbove(
+    const std::vector<SeriesDecimator::Column>& columns, double threshold);
+
+}  // namespace teleop::app

@@ -1,0 +1,116 @@
+// SeriesDecimator: a short series is kept whole, a long one keeps every column's minimum and
+// maximum exactly (checked against brute force over the same columns), whatever its length; the
+// column count stays within [max/2, max]; non-finite values make gaps; IntervalsAbove joins
+// neighbouring columns.
+#include "app/report/series_decimation.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace teleop::app {
+namespace {
+
+TEST(SeriesDecimatorTest, KeepsASeriesOfAtMostTwiceTheColumnsWhole) {
+  for (const std::size_t n : {1u, 7u, 100u, 200u}) {
+    SeriesDecimator d(100);
+    for (std::size_t i = 0; i < n; ++i) d.Add(0.001 * i, std::sin(0.37 * i));
+    const std::vector<SeriesDecimator::Point> points = d.Points();
+    ASSERT_EQ(points.size(), n) << n;
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(points[i].t, 0.001 * i);
+      EXPECT_EQ(points[i].value, std::sin(0.37 * i));
+    }
+  }
+}
+
+TEST(SeriesDecimatorTest, EveryColumnKeepsItsExactMinimumAndMaximum) {
+  std::mt19937_64 random(3);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (const std::size_t n : {201u, 1000u, 4097u, 100000u}) {
+    std::vector<double> values(n);
+    for (double& v : values) v = noise(random);
+    // a single-sample spike far above and below everything, somewhere inside
+    values[n / 3] = 50.0;
+    values[2 * n / 3] = -50.0;
+    SeriesDecimator d(100);
+    for (std::size_t i = 0; i < n; ++i) d.Add(static_cast<double>(i), values[i]);
+    const auto& columns = d.columns();
+    EXPECT_GE(columns.size(), 50u);
+    EXPECT_LE(columns.size(), 100u);
+    const std::size_t w = d.width();
+    EXPECT_EQ(columns.size(), (n + w - 1) / w);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const std::size_t begin = c * w, end = std::min(n, begin + w);
+      const auto [lo, hi] = std::minmax_element(values.begin() + begin, values.begin() + end);
+      EXPECT_EQ(columns[c].min, *lo) << n << " column " << c;
+      EXPECT_EQ(columns[c].t_min, static_cast<double>(lo - values.begin()));
+      EXPECT_EQ(columns[c].max, *hi);
+      EXPECT_EQ(columns[c].t_max, static_cast<double>(hi - values.begin()));
+      EXPECT_EQ(columns[c].t_first, static_cast<double>(begin));
+      EXPECT_EQ(columns[c].t_last, static_cast<double>(end - 1));
+    }
+    // the points: each column's two extremes in time order, so the spikes are there
+    const std::vector<SeriesDecimator::Point> points = d.Points();
+    EXPECT_LE(points.size(), 200u);
+    EXPECT_TRUE(std::is_sorted(points.begin(), points.end(),
+                               [](const auto& a, const auto& b) { return a.t < b.t; }));
+    const auto has = [&points](double t, double v) {
+      return std::any_of(points.begin(), points.end(),
+                         [&](const auto& p) { return p.t == t && p.value == v; });
+    };
+    EXPECT_TRUE(has(static_cast<double>(n / 3), 50.0)) << n;
+    EXPECT_TRUE(has(static_cast<double>(2 * n / 3), -50.0)) << n;
+  }
+}
+
+TEST(SeriesDecimatorTest, NonFiniteValuesAreSkippedAndAnAllNonFiniteColumnIsAGap) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  SeriesDecimator d(2);
+  // columns of width 2 after the first merge: [1, nan] [nan, inf] [3, 4]
+  for (const double v : {1.0, kNaN, kNaN, std::numeric_limits<double>::infinity(), 3.0, 4.0}) {
+    d.Add(static_cast<double>(d.samples()), v);
+  }
+  // 6 samples in at most 2 columns: width 4, [1, nan, nan, inf] [3, 4]
+  ASSERT_EQ(d.width(), 4u);
+  const std::vector<SeriesDecimator::Point> points = d.Points();
+  ASSERT_EQ(points.size(), 3u);
+  EXPECT_EQ(points[0].t, 0.0);
+  EXPECT_EQ(points[0].value, 1.0);
+  EXPECT_EQ(points[1].value, 3.0);
+  EXPECT_EQ(points[2].value, 4.0);
+
+  SeriesDecimator gaps(4);
+  for (int i = 0; i < 4; ++i) gaps.Add(i, i == 2 ? kNaN : 1.0 * i);
+  const std::vector<SeriesDecimator::Point> g = gaps.Points();
+  ASSERT_EQ(g.size(), 4u);
+  EXPECT_EQ(g[2].t, 2.0);
+  EXPECT_TRUE(std::isnan(g[2].value));
+}
+
+TEST(SeriesDecimatorTest, IntervalsAboveJoinNeighbouringColumns) {
+  SeriesDecimator d(1000);
+  // in contact on [10, 19] and [30, 30] and [40, 49]
+  for (int i = 0; i < 60; ++i) {
+    const bool in = (i >= 10 && i < 20) || i == 30 || (i >= 40 && i < 50);
+    d.Add(0.5 * i, in ? 1.0 : 0.0);
+  }
+  const auto intervals = IntervalsAbove(d.columns(), 0.5);
+  ASSERT_EQ(intervals.size(), 3u);
+  EXPECT_EQ(intervals[0], std::make_pair(5.0, 9.5));
+  EXPECT_EQ(intervals[1], std::make_pair(15.0, 15.0));
+  EXPECT_EQ(intervals[2], std::make_pair(20.0, 24.5));
+  // coarse columns: a one-tick contact still shades its whole column
+  SeriesDecimator coarse(4);
+  for (int i = 0; i < 64; ++i) coarse.Add(i, i == 33 ? 1.0 : 0.0);
+  const auto one = IntervalsAbove(coarse.columns(), 0.5);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0], std::make_pair(32.0, 47.0));
+}
+
+}  // namespace
+}  // namespace teleop::app
