@@ -21,6 +21,28 @@ add_dependencies(teleop_build_info teleop_build_info_source)
 target_include_directories(teleop_build_info PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(teleop_build_info PRIVATE teleop_warnings)
 
+# the report pages' style and scripts and Chart.js (Debian libjs-chart.js), compiled into the
+# binary (app/report/report_assets.h), so every report.html is self-contained and `teleop` needs
+# no asset at run time; the generated source is remade when one of them changes
+find_file(TELEOP_CHARTJS chart.min.js PATHS /usr/share/javascript/chart.js NO_DEFAULT_PATH
+  DOC "Chart.js 3 (chart.min.js), inlined into run reports")
+if(NOT TELEOP_CHARTJS)
+  message(FATAL_ERROR "Chart.js was not found (/usr/share/javascript/chart.js/chart.min.js): "
+    "install Debian's libjs-chart.js (scripts/setup.sh), or point -DTELEOP_CHARTJS=<chart.min.js> "
+    "at a Chart.js 3 UMD build.")
+endif()
+set(TELEOP_REPORT_PAGE ${CMAKE_CURRENT_SOURCE_DIR}/report/report_page)
+set(TELEOP_REPORT_ASSETS_CC ${CMAKE_CURRENT_BINARY_DIR}/report_assets_data.cc)
+set(_report_assets ${TELEOP_CHARTJS} ${TELEOP_REPORT_PAGE}/report.css
+  ${TELEOP_REPORT_PAGE}/run_report.js ${TELEOP_REPORT_PAGE}/study_report.js)
+add_custom_command(OUTPUT ${TELEOP_REPORT_ASSETS_CC}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${TELEOP_REPORT_ASSETS_CC}
+    "-DASSETS=ChartJs=${TELEOP_CHARTJS}|ReportCss=${TELEOP_REPORT_PAGE}/report.css|RunReportJs=${TELEOP_REPORT_PAGE}/run_report.js|StudyReportJs=${TELEOP_REPORT_PAGE}/study_report.js"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/report/embed_assets.cmake
+  DEPENDS ${_report_assets} ${CMAKE_CURRENT_SOURCE_DIR}/report/embed_assets.cmake
+  COMMENT "Embedding the report pages' assets"
+  VERBATIM)
+
 # teleop_app: everything with a file, a model format, a simulator or a command line.
 add_library(teleop_app STATIC
   cli/check_command.cc
@@ -51,6 +73,9 @@ add_library(teleop_app STATIC
   report/junit_writer.cc
   report/gnuplot.cc
   report/plots.cc
+  report/html_report.cc
+  report/report_assets.cc
+  report/series_decimation.cc
   report/udp_telemetry.cc
   # the decorations the video and the live window share: mjv_ geoms only, no OpenGL, so every
   # build has them (and their test)
@@ -84,6 +109,8 @@ add_library(teleop_app STATIC
   study/study_expansion.cc
   study/study_loader.cc
   study/study_plots.cc
+  study/study_report.cc
+  ${TELEOP_REPORT_ASSETS_CC}
 )
 target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -91,6 +91,9 @@ add_executable(app_tests
   app/qp_ipopt_test.cc
   app/recorded_trace_test.cc
   app/report_test.cc
+  app/html_report_test.cc
+  app/series_decimation_test.cc
+  app/study_report_test.cc
   app/scenario_loader_test.cc
   app/resolved_rate_ik_kdl_test.cc
   app/scene_model_test.cc
@@ -145,6 +148,7 @@ add_executable(integration_tests
   integration/baseline_test.cc
   integration/interrupt_test.cc
   integration/run_outcome_test.cc
+  integration/run_report_test.cc
   integration/sweep_test.cc
   integration/scenario_regression_test.cc
 )

@@ -93,6 +93,7 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
   run->add_flag("--quiet", options->quiet, "no progress line");
   run->add_flag("--render", options->render, "also write video.mp4 (off-screen, H.264)");
   run->add_flag("--no-plots", options->no_plots, "skip plots/*.png");
+  run->add_flag("--no-report", options->no_report, "skip report.html");
   run->callback([options, run] { options->telemetry_given = run->count("--telemetry") > 0; });
   run->add_option("--telemetry", options->telemetry,
                   "stream the log columns live as JSON datagrams in PlotJuggler's UDP server "
@@ -168,6 +169,7 @@ int RunOne(const Scenario& scenario, const std::string& out_dir, const RunComman
   run.trace_path = options.record_trace;
   run.render = options.render;
   run.plots = !options.no_plots;
+  run.report = !options.no_report;
   run.telemetry_url = options.telemetry;
   if (options.telemetry_given && run.telemetry_url.empty())
     run.telemetry_url = kDefaultTelemetryUrl;

@@ -17,6 +17,7 @@ struct RunCommandOptions {
   bool quiet{false};
   bool render{false};           ///< --render
   bool no_plots{false};         ///< --no-plots
+  bool no_report{false};        ///< --no-report
   std::string telemetry;        ///< --telemetry udp://host:port
   bool telemetry_given{false};  ///< --telemetry appeared (maybe without a value)
   int telemetry_every{10};      ///< --telemetry-every N

@@ -14,6 +14,7 @@
 #include "app/study/study_expansion.h"
 #include "app/study/study_loader.h"
 #include "app/study/study_plots.h"
+#include "app/study/study_report.h"
 #include "app/study/study_results.h"
 #include "app/teleop_error.h"
 
@@ -57,13 +58,16 @@ Study LoadSweepStudy(const SweepOptions& options) {
   return study;
 }
 
-/// The study's arguments as a Slurm task re-reads them: absolute files, then the options.
+/// The study's arguments as a Slurm task and the collect job re-read them: absolute files, then
+/// the options.
 std::vector<std::string> StudyArgs(const SweepOptions& options) {
   std::vector<std::string> args;
   for (const std::string& f : options.files) args.push_back(fs::absolute(f).lexically_normal());
   for (const std::string& g : options.grid) args.insert(args.end(), {"--grid", g});
   if (!options.seeds.empty()) args.insert(args.end(), {"--seeds", options.seeds});
   for (const std::string& s : options.set) args.insert(args.end(), {"--set", s});
+  // the tasks (their runs' reports) and the collect job (the study's) alike
+  if (options.no_report) args.push_back("--no-report");
   return args;
 }
 
@@ -85,9 +89,11 @@ std::vector<std::string> ResolvedYamls(const Study& study, const StudyScenarios&
   return texts;
 }
 
-/// results.csv, results.json and the plots of `table`; prints the headline; returns the exit code.
+/// results.csv, results.json, the plots and the report of `table`; prints the headline; returns
+/// the exit code.
 int WriteStudyResults(const Study& study, const ResultsTable& table, const std::string& root,
-                      bool quiet, std::ostream& out) {
+                      const SweepOptions& options, std::ostream& out) {
+  const bool quiet = options.quiet;
   WriteResults(table, root);
   // the plots: a second Ctrl-C abandons them, the results stay
   if (!study.plots.empty()) {
@@ -96,6 +102,13 @@ int WriteStudyResults(const Study& study, const ResultsTable& table, const std::
     } catch (const PlotsCancelled&) {
       // nothing half-drawn is left
     }
+  }
+  // the report, of the plots just drawn and the runs' own reports (a second Ctrl-C drops it)
+  if (!options.no_report && *InterruptCount() <= 1) {
+    WriteStudyReport(study, table, root);
+  } else {
+    std::error_code error;
+    fs::remove(root + "/report.html", error);
   }
   std::size_t ok = 0, failed = 0, errors = 0;
   for (const RunRecord& r : table.runs) {
@@ -165,6 +178,8 @@ CLI::App* AddSweepCommand(CLI::App* root, SweepOptions* options) {
                   "run nothing: merge the runs' records into results.csv/json and the plots "
                   "(what the Slurm collect job runs)");
   sweep->add_flag("--quiet", options->quiet, "no progress line");
+  sweep->add_flag("--no-report", options->no_report,
+                  "no report.html (neither the study's nor its runs')");
   SlurmSpec& slurm = options->slurm;
   slurm.runs_per_task = 0;  // 0: not given
   sweep->add_option("--partition", slurm.partition, "slurm: partition (over the study's)")
@@ -246,7 +261,7 @@ int RunSweep(const SweepOptions& options, bool terminal, std::ostream& out, std:
 
   if (options.collect) {
     return WriteStudyResults(study, CollectResults(study, scenarios, runs, checked, root), root,
-                             options.quiet, out);
+                             options, out);
   }
 
   // the local launcher: the shard's runs (all, without --shard)
@@ -272,7 +287,7 @@ int RunSweep(const SweepOptions& options, bool terminal, std::ostream& out, std:
     };
   }
   const LocalLaunchReport report =
-      LaunchLocally(mine, TeleopStudyRun(study, scenarios, keep, InterruptCount()), launch);
+      LaunchLocally(mine, TeleopStudyRun(study, scenarios, keep, InterruptCount(), !options.no_report), launch);
   if (!options.quiet && report.skipped > 0) {
     out << study.name << ": " << report.skipped << " complete runs kept (--resume)\n";
   }
@@ -290,7 +305,7 @@ int RunSweep(const SweepOptions& options, bool terminal, std::ostream& out, std:
   }
   const std::size_t recorded = records.size();
   const int code = WriteStudyResults(study, AssembleResults(study, std::move(records), root), root,
-                                     options.quiet, out);
+                                     options, out);
   if (!report.interrupted) return code;
   err << "teleop sweep: interrupted; " << recorded << " of " << runs.size()
       << " runs recorded; `teleop sweep ... --resume` runs the rest\n";

@@ -33,6 +33,7 @@ struct SweepOptions {
   std::string shard;  ///< --shard I/N ("" : every run)
   bool collect{false};
   bool quiet{false};
+  bool no_report{false};  ///< --no-report: no report.html, the study's or its runs'
   // Slurm: each overrides the study's slurm: block
   SlurmSpec slurm;
   bool wait{false};

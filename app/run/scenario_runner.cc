@@ -14,6 +14,7 @@
 #include "app/model/source_tree.h"
 #include "app/report/atomic_file.h"
 #include "app/report/csv_log_writer.h"
+#include "app/report/html_report.h"
 #include "app/report/json_writer.h"
 #include "app/report/plots.h"
 #include "app/report/udp_telemetry.h"
@@ -194,6 +195,16 @@ RunReport RunViewed(Session* session, const std::vector<TickSink*>& sinks, LiveV
   window.reset();  // gone before the plots are drawn
   if (failure) std::rethrow_exception(failure);
   return report;
+}
+
+// what the plots and the report draw that the log does not hold
+PlotSpec PlotSpecOf(const Scenario& scenario, const RigModel& model) {
+  PlotSpec spec;
+  spec.deadband_m = scenario.haptics.coupling.deadband_m;
+  spec.max_force_n = scenario.haptics.coupling.max_force_n;
+  spec.lower_rad = model.robot_table().lower_rad;
+  spec.upper_rad = model.robot_table().upper_rad;
+  return spec;
 }
 
 SessionPacing PacingOf(const RunOptions& options) {
@@ -469,13 +480,9 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     if (!video_written) Remove(result.out_dir + "/video.mp4");
     bool plotted = false;
     if (log && options.plots && !abandoning()) {
-      PlotSpec spec;
-      spec.deadband_m = scenario.haptics.coupling.deadband_m;
-      spec.max_force_n = scenario.haptics.coupling.max_force_n;
-      spec.lower_rad = model->robot_table().lower_rad;
-      spec.upper_rad = model->robot_table().upper_rad;
       try {
-        WritePlots(result.out_dir + "/log.csv", result.out_dir + "/plots", spec, abandoning);
+        WritePlots(result.out_dir + "/log.csv", result.out_dir + "/plots",
+                   PlotSpecOf(scenario, *model), abandoning);
         plotted = true;
       } catch (const PlotsCancelled&) {
         // a second signal: no plots for this run
@@ -485,6 +492,16 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
       for (const std::string& name : PlotFileNames()) Remove(result.out_dir + "/plots/" + name);
       std::error_code error;
       if (fs::is_empty(result.out_dir + "/plots", error)) Remove(result.out_dir + "/plots");
+    }
+    // the report last, of what is in the folder now (an interrupted run's too; a second signal
+    // drops it as it drops the plots)
+    if (options.report && !abandoning()) {
+      RunReportSpec report;
+      report.run_dir = result.out_dir;
+      report.plot = PlotSpecOf(scenario, *model);
+      WriteRunReport(report);
+    } else {
+      Remove(result.out_dir + "/" + ReportFileName());
     }
   } else {
     folders.Keep();

@@ -6,6 +6,7 @@
 ///                                  "interrupted": true when a signal ended the run early
 ///   <out>/video.mp4                with rendering: H.264 at render.fps of simulated time
 ///   <out>/plots/*.png              tracking, tracking error, forces, joints (unless plots off)
+///   <out>/report.html              the page of all of it (app/report/html_report.h), last
 /// Each file is written under a temporary name and renamed when complete. An earlier run's files
 /// in the same directory stay until this run's are committed; then the earlier outputs this run
 /// does not produce are removed. A run that fails leaves the directory as it found it (and
@@ -39,6 +40,7 @@ struct RunOptions {
   bool video{true};
   bool write_log{true};  ///< false: no log.csv, and so no plots (a study keeping summaries)
   bool plots{true};      ///< draw plots/*.png from the log (gnuplot)
+  bool report{true};     ///< write report.html (app/report/html_report.h), even without a log
   /// udp://A.B.C.D:PORT: stream every telemetry_every-th tick's log row as a JSON datagram
   std::string telemetry_url;
   int telemetry_every{10};

@@ -157,8 +157,9 @@ int DefaultJobs() {
 }
 
 StudyRunFunction TeleopStudyRun(const Study& study, const StudyScenarios& scenarios,
-                                KeepOutputs keep, const std::atomic<int>* interrupts) {
-  return [&study, &scenarios, keep, interrupts](const StudyRun& run, const std::string& run_dir,
+                                KeepOutputs keep, const std::atomic<int>* interrupts,
+                                bool report) {
+  return [&study, &scenarios, keep, interrupts, report](const StudyRun& run, const std::string& run_dir,
                                                 std::string* message) -> int {
     try {
       const Scenario scenario = StudyRunScenario(scenarios, study, run);
@@ -168,6 +169,7 @@ StudyRunFunction TeleopStudyRun(const Study& study, const StudyScenarios& scenar
       options.plots = keep == KeepOutputs::kAll;
       options.video = keep == KeepOutputs::kAll;
       options.interrupts = interrupts;
+      options.report = report;
       const RunResult result = RunScenario(scenario, options);
       if (result.interrupted) return kExitInterrupted;
       if (result.all_expectations_met) return kExitOk;

@@ -48,9 +48,11 @@ int DefaultJobs();
 using StudyRunFunction =
     std::function<int(const StudyRun& run, const std::string& run_dir, std::string* message)>;
 
-/// The real run: StudyRunScenario, then RunScenario into `run_dir` with `keep`'s outputs.
+/// The real run: StudyRunScenario, then RunScenario into `run_dir` with `keep`'s outputs (and its
+/// report.html unless `report` is false).
 StudyRunFunction TeleopStudyRun(const Study& study, const StudyScenarios& scenarios,
-                                KeepOutputs keep, const std::atomic<int>* interrupts);
+                                KeepOutputs keep, const std::atomic<int>* interrupts,
+                                bool report = true);
 
 struct LocalLaunchOptions {
   std::string root;  ///< the results folder

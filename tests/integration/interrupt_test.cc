@@ -83,6 +83,9 @@ TEST(InterruptTest, SigintStopsASimulatedRunAndKeepsWhatRan) {
   EXPECT_EQ(WaitForExit(pid), 130) << ReadWholeFile(dir + "/stderr");
   ExpectAnInterruptedResult(out, 600.0);
   EXPECT_NE(ReadWholeFile(dir + "/stdout").find("interrupted after"), std::string::npos);
+  // an interrupted run gets its report too, of what ran
+  EXPECT_NE(ReadWholeFile(out + "/report.html").find("<strong class=\"fail\">interrupted</strong>"),
+            std::string::npos);
 }
 
 TEST(InterruptTest, AnEarlierResultStaysUntilTheNewOneIsCommitted) {
@@ -115,6 +118,8 @@ TEST(InterruptTest, AnEarlierResultStaysUntilTheNewOneIsCommitted) {
   ExpectAnInterruptedResult(out, 600.0);
   EXPECT_FALSE(fs::exists(out + "/plots/force.png"));
   EXPECT_NE(ReadWholeFile(out + "/summary.json"), earlier);
+  // ... and its report, and the earlier run's report is gone with the earlier plots
+  EXPECT_FALSE(fs::exists(out + "/report.html"));
 }
 
 TEST(InterruptTest, SigtermOnTheRealArmHoldsItWithTorqueOn) {
