@@ -193,6 +193,26 @@ foreach(study IN ITEMS "coupling_stability 168" "command_rate 60" "filter_tuning
   set_tests_properties(shipped_study_${name} PROPERTIES LABELS unit TIMEOUT 120)
 endforeach()
 
+# the reports in a real browser: headless Chromium (Debian's chromium) driven by Node over the
+# DevTools protocol (tests/js/browser_check.mjs); the video case needs a build that renders
+find_program(TELEOP_CHROMIUM chromium)
+find_program(TELEOP_NODE node)
+if(TELEOP_CHROMIUM AND TELEOP_NODE)
+  set(_browser_cases seiko study)
+  if(TELEOP_WITH_RENDER)
+    list(APPEND _browser_cases box_press)
+  endif()
+  foreach(case IN LISTS _browser_cases)
+    add_test(NAME browser_report_${case}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/js/browser_report_test.sh $<TARGET_FILE:teleop>
+        ${PROJECT_SOURCE_DIR} ${TELEOP_TEST_TMPDIR}/browser_report_${case} ${case})
+    set_tests_properties(browser_report_${case} PROPERTIES LABELS browser TIMEOUT 120
+      ENVIRONMENT "CHROMIUM=${TELEOP_CHROMIUM}")
+  endforeach()
+else()
+  message(STATUS "chromium or node not found: the browser tests of the reports are off")
+endif()
+
 # render: off-screen frames and video, only in builds that can render
 if(TELEOP_WITH_RENDER)
   add_executable(render_tests render/render_test.cc)
