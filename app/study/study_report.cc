@@ -79,7 +79,7 @@ std::string TableHtml(const ResultsTable& table, const std::string& root) {
   for (std::size_t rank = 0; rank < order.size(); ++rank) {
     const RunRecord& run = table.runs[order[rank]];
     const std::string status = RunStatusName(run.status);
-    html += "<tr class=\"" + status + "\" data-order=\"" + std::to_string(rank) + "\">";
+    html += "<tr class=\"run-" + status + "\" data-order=\"" + std::to_string(rank) + "\">";
     const std::string link = "runs/" + run.id + "/" + ReportFileName();
     std::error_code error;
     if (fs::exists(root + "/" + link, error)) {
@@ -163,7 +163,10 @@ std::string StudyReportHtml(const Study& study, const ResultsTable& table, const
   }
   std::string options;
   for (const StudyValue& v : study.set) options += " --set " + v.text;
-  if (!options.empty()) html += "<p>Every run also: <code>" + HtmlEscape(options) + "</code></p>\n";
+  if (!options.empty()) {
+    html += "<p>Set in every run (the study's set: and --set): <code>" + HtmlEscape(options) +
+            "</code></p>\n";
+  }
   html += "</section>\n</main>\n<script>\n";
   html += StudyReportJs();
   html += "\n</script>\n</body>\n</html>\n";

@@ -148,9 +148,10 @@
     canvas.addEventListener('dblclick', reset);
   }
 
+  // every chart's box first, so the page is laid out once, not once per chart
   const container = document.getElementById('charts');
   report.charts = data.charts.length;
-  for (const spec of data.charts) {
+  const boxes = data.charts.map(function (spec) {
     const div = document.createElement('div');
     div.className = spec.wide ? 'chart' : 'chart narrow';
     div.id = 'chart-' + spec.id;
@@ -160,7 +161,13 @@
     box.style.display = 'none';
     div.appendChild(canvas);
     div.appendChild(box);
-    container.appendChild(div);
+    return { div: div, canvas: canvas, box: box };
+  });
+  const fragment = document.createDocumentFragment();
+  for (const b of boxes) fragment.appendChild(b.div);
+  container.appendChild(fragment);
+  data.charts.forEach(function (spec, i) {
+    const canvas = boxes[i].canvas, box = boxes[i].box;
     try {
       const chart = new Chart(canvas, {
         type: 'line',
@@ -194,7 +201,7 @@
     } catch (err) {
       report.errors.push(spec.id + ': ' + String(err && err.message || err));
     }
-  }
+  });
   const button = document.getElementById('reset-zoom');
   if (button) button.addEventListener('click', reset);
 })();
