@@ -70,12 +70,24 @@ void AppendJsonString(const std::string& text, std::string* out) {
   *out += '"';
   for (const char c : text) {
     switch (c) {
-      case '"': *out += "\\\""; break;
-      case '\\': *out += "\\\\"; break;
-      case '\n': *out += "\\n"; break;
-      case '\r': *out += "\\r"; break;
-      case '\t': *out += "\\t"; break;
-      case '<': *out += "\\u003c"; break;
+      case '"':
+        *out += "\\\"";
+        break;
+      case '\\':
+        *out += "\\\\";
+        break;
+      case '\n':
+        *out += "\\n";
+        break;
+      case '\r':
+        *out += "\\r";
+        break;
+      case '\t':
+        *out += "\\t";
+        break;
+      case '<':
+        *out += "\\u003c";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char esc[8];
@@ -189,7 +201,8 @@ std::vector<SeriesSource> PlottedSeries(const ColumnIndex& index, const LogData&
 }
 
 // the fields of one CSV row at `wanted` (sorted, unique) parsed into `values` (aligned with it)
-bool ParseRow(const std::string& line, const std::vector<int>& wanted, std::vector<double>* values) {
+bool ParseRow(const std::string& line, const std::vector<int>& wanted,
+              std::vector<double>* values) {
   const char* p = line.data();
   const char* const end = p + line.size();
   int column = 0;
@@ -313,7 +326,7 @@ LogData ReadLog(const std::string& path, std::size_t max_columns) {
 // ---- the charts: which series on which chart, as run_report.js draws them --------------------
 
 struct Line {
-  std::string key;    // a series of LogData, or "" for a constant
+  std::string key;  // a series of LogData, or "" for a constant
   std::string label;
   std::string color;
   bool dashed{false};
@@ -336,16 +349,22 @@ std::vector<Chart> Charts(const LogData& log, const PlotSpec& spec) {
   std::vector<Chart> charts;
   for (const char* axis : {"x", "y", "z"}) {
     const std::string a = axis;
-    charts.push_back({"tracking_" + a, "Tracking, " + a, a + " [m]",
+    charts.push_back({"tracking_" + a,
+                      "Tracking, " + a,
+                      a + " [m]",
                       {{"target/" + a, "target", kTarget},
                        {"expected/" + a, "expected", kExpected},
                        {"ee/" + a, "ee (measured)", kMeasured}}});
   }
-  charts.push_back({"tracking_error", "Tracking error", "[m]",
+  charts.push_back({"tracking_error",
+                    "Tracking error",
+                    "[m]",
                     {{"|target-ee|", "|target − ee|", kTarget},
                      {"|expected-ee|", "|expected − ee|", kExpected},
                      {"", "deadband", kLimit, true, spec.deadband_m}}});
-  charts.push_back({"force", "Contact and rendered force", "[N]",
+  charts.push_back({"force",
+                    "Contact and rendered force",
+                    "[N]",
                     {{"|contact|", "|contact force|", kMeasured},
                      {"|feedback|", "|feedback|", kTarget},
                      {"|feedback_raw|", "|feedback_raw|", kExpected},
@@ -353,7 +372,9 @@ std::vector<Chart> Charts(const LogData& log, const PlotSpec& spec) {
   for (std::size_t j = 0; j < log.joints.size(); ++j) {
     const std::string& joint = log.joints[j];
     const int i = static_cast<int>(j);
-    charts.push_back({"joint_" + joint, "Joint " + joint, "[rad]",
+    charts.push_back({"joint_" + joint,
+                      "Joint " + joint,
+                      "[rad]",
                       {{"q/" + joint, "q", kMeasured},
                        {"q_cmd/" + joint, "q_cmd", kTarget},
                        {"", "lower limit", kLimit, true, spec.lower_rad[i]},
@@ -361,11 +382,15 @@ std::vector<Chart> Charts(const LogData& log, const PlotSpec& spec) {
                       false});
   }
   if (log.seiko) {
-    charts.push_back({"seiko_force", "SEIKO normal force", "[N]",
+    charts.push_back({"seiko_force",
+                      "SEIKO normal force",
+                      "[N]",
                       {{"seiko/target_n", "target", kTarget},
                        {"seiko/request_n", "request", kExpected},
                        {"seiko/measured_n", "measured", kMeasured}}});
-    charts.push_back({"seiko_residual", "SEIKO equilibrium residual", "[N·m]",
+    charts.push_back({"seiko_residual",
+                      "SEIKO equilibrium residual",
+                      "[N·m]",
                       {{"seiko/residual_n_m", "residual", kOther}}});
   }
   return charts;
@@ -468,8 +493,8 @@ void FigureTables(const YAML::Node& object, const std::string& heading_prefix, s
                 HtmlEscape(FormatFigure(NumberOf(entry.second))) + "</td></tr>\n";
   }
   const auto table = [html](const std::string& title, const std::string& rows) {
-    *html += "<table class=\"figures\"><caption>" + HtmlEscape(title) +
-             "</caption>\n<tbody>\n" + rows + "</tbody></table>\n";
+    *html += "<table class=\"figures\"><caption>" + HtmlEscape(title) + "</caption>\n<tbody>\n" +
+             rows + "</tbody></table>\n";
   };
   if (!run_rows.empty()) table(heading_prefix + "run", run_rows);
   for (const auto& entry : object) {
@@ -535,8 +560,8 @@ std::string SummaryHtml(const YAML::Node& summary, bool* all_ok) {
   const YAML::Node variants = summary["variants"];
   if (variants && variants.IsMap()) {
     for (const auto& variant : variants) {
-      html += "<h3>Variant " + HtmlEscape(variant.first.Scalar()) +
-              "</h3>\n<div class=\"tables\">\n";
+      html +=
+          "<h3>Variant " + HtmlEscape(variant.first.Scalar()) + "</h3>\n<div class=\"tables\">\n";
       FigureTables(variant.second, "", &html);
       html += "</div>\n";
     }
@@ -554,12 +579,23 @@ std::string HtmlEscape(const std::string& text) {
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -631,11 +667,13 @@ std::string RunReportHtml(const RunReportSpec& spec) {
 
   html += "<section id=\"plots\"><h2>Plots</h2>\n";
   if (!log) {
-    html += "<p class=\"nolog\">No log was kept for this run (no log.csv), so there are no "
-            "plots.</p>\n</section>\n";
+    html +=
+        "<p class=\"nolog\">No log was kept for this run (no log.csv), so there are no "
+        "plots.</p>\n</section>\n";
   } else if (log->rows == 0) {
-    html += "<p class=\"nolog\">The log has no rows (the run ended before its first tick), so "
-            "there are no plots.</p>\n</section>\n";
+    html +=
+        "<p class=\"nolog\">The log has no rows (the run ended before its first tick), so "
+        "there are no plots.</p>\n</section>\n";
   } else {
     char rows_text[160];
     std::snprintf(rows_text, sizeof(rows_text),
@@ -647,13 +685,15 @@ std::string RunReportHtml(const RunReportSpec& spec) {
     html += "<div id=\"charts\"></div>\n</section>\n";
   }
   if (video) {
-    html += "<section id=\"video\"><h2>Video</h2>\n"
-            "<video controls preload=\"metadata\" src=\"video.mp4\"></video>\n</section>\n";
+    html +=
+        "<section id=\"video\"><h2>Video</h2>\n"
+        "<video controls preload=\"metadata\" src=\"video.mp4\"></video>\n</section>\n";
   }
   html += summary_html.substr(summary_html.find("<section id=\"summary\">"));
-  html += "<section id=\"scenario\"><h2>Resolved scenario</h2>\n<details><summary>"
-          "scenario.resolved.yaml</summary>\n<pre>" +
-          HtmlEscape(resolved) + "</pre></details>\n</section>\n</main>\n";
+  html +=
+      "<section id=\"scenario\"><h2>Resolved scenario</h2>\n<details><summary>"
+      "scenario.resolved.yaml</summary>\n<pre>" +
+      HtmlEscape(resolved) + "</pre></details>\n</section>\n</main>\n";
   if (log && log->rows > 0) {
     html += "<script>\n";
     html += ChartJs();

@@ -10,7 +10,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// `b` (the later column) folded into `a`: the lower minimum, the higher maximum, the earlier on ties
+// `b` (the later column) folded into `a`: the lower minimum, the higher maximum, the earlier on
+// ties
 void Fold(const SeriesDecimator::Column& b, SeriesDecimator::Column* a) {
   a->t_last = b.t_last;
   if (!std::isnan(b.min) && (std::isnan(a->min) || b.min < a->min)) {

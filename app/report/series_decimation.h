@@ -7,8 +7,8 @@
 /// shorter). A column keeps its first and last time, and its lowest and highest finite value with
 /// the time of each (the earliest on ties). Starting at width 1, whenever a new column would make
 /// more than `max_columns` columns, neighbouring columns are merged pairwise and the width doubles;
-/// merging keeps the lower minimum and the higher maximum, so no peak is ever lost. At the end there
-/// are between max_columns / 2 and max_columns columns (fewer only for a series shorter than
+/// merging keeps the lower minimum and the higher maximum, so no peak is ever lost. At the end
+/// there are between max_columns / 2 and max_columns columns (fewer only for a series shorter than
 /// that), each column of `width` samples, and Points() gives per column its minimum and maximum in
 /// time order (one point when they are the same sample). A series of at most 2 · max_columns
 /// samples is therefore kept whole.

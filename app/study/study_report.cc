@@ -52,9 +52,12 @@ std::string Base64(const std::string& bytes) {
 
 int StatusRank(RunStatus status) {
   switch (status) {
-    case RunStatus::kError: return 0;
-    case RunStatus::kFailed: return 1;
-    case RunStatus::kOk: return 2;
+    case RunStatus::kError:
+      return 0;
+    case RunStatus::kFailed:
+      return 1;
+    case RunStatus::kOk:
+      return 2;
   }
   return 2;
 }
@@ -64,8 +67,9 @@ std::string Cell(const std::string& text, const std::string& cls = "") {
 }
 
 std::string TableHtml(const ResultsTable& table, const std::string& root) {
-  std::string html = "<div class=\"results-wrap\"><table class=\"results\" id=\"results\">"
-                     "<thead><tr><th>id</th><th>scenario</th><th>seed</th>";
+  std::string html =
+      "<div class=\"results-wrap\"><table class=\"results\" id=\"results\">"
+      "<thead><tr><th>id</th><th>scenario</th><th>seed</th>";
   for (const std::string& key : table.varied_keys) html += "<th>" + HtmlEscape(key) + "</th>";
   html += "<th data-status>status</th><th>message</th>";
   for (const std::string& f : table.figure_names) html += "<th>" + HtmlEscape(f) + "</th>";
@@ -141,15 +145,17 @@ std::string StudyReportHtml(const Study& study, const ResultsTable& table, const
   html += "<header><h1>Study " + HtmlEscape(study.name) + "</h1>\n<p class=\"meta\">teleop " +
           HtmlEscape(BuildVersion()) + " (commit <code>" + HtmlEscape(BuildCommit()) +
           "</code>) · report written " + HtmlEscape(date.empty() ? UtcNow() : date) + "</p>\n";
-  html += "<nav><a href=\"#results-section\">results</a> <a href=\"#plots\">plots</a> "
-          "<a href=\"#study\">study</a> <a href=\"results.csv\">results.csv</a></nav></header>\n";
+  html +=
+      "<nav><a href=\"#results-section\">results</a> <a href=\"#plots\">plots</a> "
+      "<a href=\"#study\">study</a> <a href=\"results.csv\">results.csv</a></nav></header>\n";
   html += "<main>\n<section id=\"results-section\"><h2>Results</h2>\n<p class=\"verdict " +
           std::string(failed + errors == 0 ? "ok" : "fail") + "\">" +
           std::to_string(table.runs.size()) + (table.runs.size() == 1 ? " run: " : " runs: ") +
           std::to_string(ok) + " ok, " + std::to_string(failed) + " failed, " +
           std::to_string(errors) + (errors == 1 ? " error" : " errors") + ".</p>\n";
-  html += "<p class=\"help\">Failures first; click a header to sort by it (again to reverse). "
-          "A run's id links to its report.</p>\n";
+  html +=
+      "<p class=\"help\">Failures first; click a header to sort by it (again to reverse). "
+      "A run's id links to its report.</p>\n";
   html += TableHtml(table, root) + "</section>\n";
   html += "<section id=\"plots\"><h2>Plots</h2>\n" + PlotsHtml(root) + "</section>\n";
   html += "<section id=\"study\"><h2>Study</h2>\n";
@@ -158,7 +164,8 @@ std::string StudyReportHtml(const Study& study, const ResultsTable& table, const
             HtmlEscape(ReadText(study.source_path)) + "</pre></details>\n";
   } else {
     html += "<p>A suite of scenario files, each run as it is:</p>\n<ul>\n";
-    for (const std::string& s : study.scenarios) html += "<li><code>" + HtmlEscape(s) + "</code></li>\n";
+    for (const std::string& s : study.scenarios)
+      html += "<li><code>" + HtmlEscape(s) + "</code></li>\n";
     html += "</ul>\n";
   }
   std::string options;

@@ -65,8 +65,8 @@ std::vector<std::string> Columns(bool seiko) {
   static const SerialChain chain = LoadUrdfChain(DefaultUrdfPath());
   std::vector<std::string> columns = TickLog(chain).columns();
   if (seiko) {
-    for (const char* c : {"seiko/target_n", "seiko/request_n", "seiko/measured_n",
-                          "seiko/residual_n_m"}) {
+    for (const char* c :
+         {"seiko/target_n", "seiko/request_n", "seiko/measured_n", "seiko/residual_n_m"}) {
       columns.push_back(c);
     }
   }
@@ -150,7 +150,8 @@ TEST(HtmlReportTest, ShowsTheSummaryExpectationsAndScenarioEscaped) {
   }
   EXPECT_EQ(json.find("seiko"), std::string::npos);
   // the limits as given; in contact rows 666 to 1332, in columns of 4 rows: rows 664 to 1335
-  EXPECT_NE(json.find("{\"label\":\"deadband\",\"color\":\"#d55e00\",\"value\":0.003,"), std::string::npos);
+  EXPECT_NE(json.find("{\"label\":\"deadband\",\"color\":\"#d55e00\",\"value\":0.003,"),
+            std::string::npos);
   EXPECT_NE(json.find("\"value\":-1.5"), std::string::npos);
   EXPECT_NE(json.find("\"contact\":[[0.664,1.335]]"), std::string::npos);
 }

@@ -85,9 +85,10 @@ TEST(StudyReportTest, FailuresFirstLinkedRunsPlotsAndTheStudyFile) {
                       "</th><th>feedback.max_force_n</th><th>contact.first_contact_s</th><th>"
                       "wall_s</th>"),
             std::string::npos);
-  EXPECT_NE(html.find("<td>400</td><td data-sort=\"1\">failed</td><td>why &lt;not&gt;</td><td "
-                      "class=\"num\">3.5</td><td class=\"num\">2.5</td><td class=\"num\">0.25</td>"),
-            std::string::npos);
+  EXPECT_NE(
+      html.find("<td>400</td><td data-sort=\"1\">failed</td><td>why &lt;not&gt;</td><td "
+                "class=\"num\">3.5</td><td class=\"num\">2.5</td><td class=\"num\">0.25</td>"),
+      std::string::npos);
   // a figure not measured is an empty cell
   EXPECT_NE(html.find("<td class=\"num\">2.5</td><td class=\"num\"></td>"), std::string::npos);
   EXPECT_NE(html.find("src=\"data:image/png;base64,iVBORw0K\"><figcaption>plots/"
