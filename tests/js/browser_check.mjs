@@ -12,13 +12,16 @@
 //   - no console error or warning, no uncaught exception, no failed load (Runtime and Log
 //     domains), and window.teleopReport.errors empty;
 //   - run: window.teleopReport.rendered reaches .charts (at least --charts-min), and every chart's
-//     canvas has drawn pixels inside its plot area (not blank, not one colour);
+//     canvas has drawn pixels inside its plot area (not blank, not one colour); with the mouse
+//     (Input domain) on the first chart, the wheel narrows every chart's time axis alike, a drag
+//     pans them all, hovering shows values, a double-click restores the whole run;
 //   - --video: the <video> element loads its metadata and knows a finite, positive duration;
 //   - study: a click on a figure's header sorts the rows by it (ascending, then descending), the
 //     rows come failures first, and every link of the page resolves to an existing file;
 //   - run and study: every relative link and src resolves to an existing file.
 // --bench N loads the page N times, each in a new tab, and prints per load the milliseconds from
 // navigation start to the last chart drawn and to the load event (JSON on stdout).
+// TELEOP_TIMING=1 prints on stderr when the browser started, the page loaded, the checks ended.
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -199,6 +202,7 @@ async function checkRun(page, args, problems, result) {
     // axes and a legend alone draw a few hundred pixels; the lines many more, in several colours
     if (c.drawn < 500 || c.colours < 3) problems.push(`${c.id}: blank plot area (${c.drawn} drawn pixels, ${c.colours} colours)`);
   }
+  if (state.charts > 0) await checkZoom(page, problems, result);
   if (args.video) {
     const v = await page.evaluate(`new Promise((resolve) => {
       const v = document.querySelector('video');
@@ -217,6 +221,50 @@ async function checkRun(page, args, problems, result) {
     else if (v.error) problems.push(`video: error ${v.error} (canPlayType H.264: "${v.h264}")`);
     else if (!(Number.isFinite(v.duration) && v.duration > 0)) problems.push(`video: duration ${v.duration} (readyState ${v.readyState})`);
   }
+}
+
+// the time range of every chart (Chart.getChart: Chart.js 3's own lookup by canvas)
+const kRanges = `Array.from(document.querySelectorAll('#charts canvas')).map((c) => {
+  const x = Chart.getChart(c).scales.x; return [x.min, x.max]; })`;
+const kFrames = 'new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => r(true))))';
+
+// as a user would, with the mouse on the first chart: the wheel zooms every chart's time axis
+// alike, a drag pans them, hovering shows values, a double-click shows the whole run again
+async function checkZoom(page, problems, result) {
+  const box = await page.evaluate(`(() => { const c = document.querySelector('#charts canvas');
+    c.scrollIntoView({ block: 'center' }); const r = c.getBoundingClientRect();
+    return { x: r.left + r.width / 2, y: r.top + r.height / 2 }; })()`);
+  const mouse = (type, x, extra = {}) => page.send('Input.dispatchMouseEvent',
+    { type, x, y: box.y, button: 'left', buttons: type === 'mouseReleased' ? 0 : 1, ...extra });
+  const full = await page.evaluate(kRanges);
+  await page.send('Input.dispatchMouseEvent', { type: 'mouseWheel', x: box.x, y: box.y, deltaX: 0, deltaY: -400 });
+  await page.evaluate(kFrames, true);
+  const zoomed = await page.evaluate(kRanges);
+  const same = (ranges) => ranges.every((r) => r[0] === ranges[0][0] && r[1] === ranges[0][1]);
+  const span = (r) => r[1] - r[0];
+  if (!same(zoomed)) problems.push(`after a wheel zoom the charts show different ranges: ${JSON.stringify(zoomed)}`);
+  if (!(span(zoomed[0]) < 0.8 * span(full[0]))) problems.push(`a wheel zoom did not narrow the time axis: ${full[0]} → ${zoomed[0]}`);
+  await mouse('mousePressed', box.x, { clickCount: 1 });
+  await mouse('mouseMoved', box.x + 40);
+  await mouse('mouseMoved', box.x + 80);
+  await mouse('mouseReleased', box.x + 80, { clickCount: 1 });
+  await page.evaluate(kFrames, true);
+  const panned = await page.evaluate(kRanges);
+  if (!same(panned) || !(panned[0][0] < zoomed[0][0]) || Math.abs(span(panned[0]) - span(zoomed[0])) > 1e-9 * span(full[0])) {
+    problems.push(`a drag to the right did not pan every chart back in time: ${zoomed[0]} → ${panned[0]}`);
+  }
+  await page.send('Input.dispatchMouseEvent', { type: 'mouseMoved', x: box.x, y: box.y, buttons: 0 });
+  await page.evaluate(kFrames, true);
+  const hovered = await page.evaluate(`Chart.getChart(document.querySelector('#charts canvas')).tooltip.getActiveElements().length`);
+  if (hovered < 1) problems.push('hovering over a chart shows no value');
+  await page.send('Input.dispatchMouseEvent', { type: 'mousePressed', x: box.x, y: box.y, button: 'left', buttons: 1, clickCount: 1 });
+  await page.send('Input.dispatchMouseEvent', { type: 'mouseReleased', x: box.x, y: box.y, button: 'left', buttons: 0, clickCount: 1 });
+  await page.send('Input.dispatchMouseEvent', { type: 'mousePressed', x: box.x, y: box.y, button: 'left', buttons: 1, clickCount: 2 });
+  await page.send('Input.dispatchMouseEvent', { type: 'mouseReleased', x: box.x, y: box.y, button: 'left', buttons: 0, clickCount: 2 });
+  await page.evaluate(kFrames, true);
+  const reset = await page.evaluate(kRanges);
+  if (JSON.stringify(reset) !== JSON.stringify(full)) problems.push(`a double-click did not show the whole run again: ${reset[0]} (whole: ${full[0]})`);
+  result.zoom = { full: full[0], zoomed: zoomed[0], panned: panned[0], hoveredItems: hovered };
 }
 
 async function checkStudy(page, args, problems, result) {
