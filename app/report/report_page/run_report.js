@@ -182,7 +182,8 @@
           interaction: { mode: 'teleopNearestX', intersect: false },
           scales: {
             x: { type: 'linear', min: view.min, max: view.max, title: { display: true, text: 't [s]' } },
-            y: { title: { display: true, text: spec.y } },
+            // 4 significant digits: Chart.js's own labels of a 1e-7 scale are "2.0000000E-7"
+            y: { title: { display: true, text: spec.y }, ticks: { callback: function (v) { return String(Number(Number(v).toPrecision(4))); } } },
           },
           plugins: {
             title: { display: true, text: spec.title },
