@@ -1,6 +1,7 @@
 // RunScenario's report.html: written last, of what the folder holds (the log's charts, the
 // video's link); without a log a report that says so; with report off (--no-report) none, and an
-// earlier run's removed. Its page in a browser: tests/js/browser_check.mjs (label browser).
+// earlier run's removed. `teleop sweep` writes the study's and its runs' reports, none with
+// --no-report. The pages in a browser: tests/js/browser_check.mjs (label browser).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include "app/model/source_tree.h"
 #include "app/run/scenario_runner.h"
 #include "app/scenario/scenario_loader.h"
+#include "tests/support/child_teleop.h"
 
 namespace teleop::app {
 namespace {
@@ -54,6 +56,32 @@ TEST(RunReportTest, ARunWritesItsReportAndANoReportRunRemovesAnEarlierOne) {
   RunSeikoPress(out, true, false);
   EXPECT_FALSE(fs::exists(out + "/report.html"));
   EXPECT_TRUE(fs::exists(out + "/summary.json"));
+}
+
+TEST(RunReportTest, ASweepWritesTheStudysAndItsRunsReportsAndNoneWithNoReport) {
+  const std::string dir = ::testing::TempDir() + "/run_report_sweep";
+  fs::remove_all(dir);
+  const std::vector<std::string> sweep = {
+      "sweep",  SourceTreeRoot() + "/scenarios/free_motion.yaml",
+      "--grid", "seed=1,2",
+      "--set",  "duration_s=0.2",
+      "--jobs", "2",
+      "--out",  dir + "/study",
+      "--quiet"};
+  const testing::ChildResult with = testing::RunTeleopBinary(sweep, dir + "/with");
+  ASSERT_LE(with.code, 1) << with.err;
+  const std::string html = Slurp(dir + "/study/report.html");
+  EXPECT_NE(html.find("<h1>Study free_motion</h1>"), std::string::npos);
+  EXPECT_NE(html.find("<a href=\"runs/0001/report.html\">0001</a>"), std::string::npos);
+  EXPECT_NE(Slurp(dir + "/study/runs/0001/report.html").find("No log was kept"), std::string::npos);
+
+  std::vector<std::string> without = sweep;
+  without.push_back("--no-report");
+  ASSERT_LE(testing::RunTeleopBinary(without, dir + "/without").code, 1);
+  EXPECT_FALSE(fs::exists(dir + "/study/report.html"));
+  EXPECT_FALSE(fs::exists(dir + "/study/runs/0000/report.html"));
+  EXPECT_FALSE(fs::exists(dir + "/study/runs/0001/report.html"));
+  EXPECT_TRUE(fs::exists(dir + "/study/results.csv"));
 }
 
 }  // namespace
