@@ -67,3 +67,7 @@ target_link_libraries(study_bench PRIVATE teleop_app benchmark::benchmark teleop
 add_executable(touch_latency_bench touch_latency_bench.cc
   ${PROJECT_SOURCE_DIR}/app/hardware/touch_device.cc)
 target_link_libraries(touch_latency_bench PRIVATE teleop_app openhaptics_emulator teleop_warnings)
+
+# writing a run's report.html (box_press as shipped):  build/tests/bench/html_report_bench
+add_executable(html_report_bench html_report_bench.cc)
+target_link_libraries(html_report_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
