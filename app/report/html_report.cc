@@ -610,6 +610,12 @@ std::string HtmlPageStart(const std::string& title) {
   return html;
 }
 
+std::string JsonStringInHtml(const std::string& text) {
+  std::string out;
+  AppendJsonString(text, &out);
+  return out;
+}
+
 std::string UtcNow() {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm utc{};

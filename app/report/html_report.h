@@ -62,6 +62,8 @@ void WriteRunReport(const RunReportSpec& spec);
 std::string HtmlEscape(const std::string& text);
 /// The page up to and including <body>: doctype, charset, `title`, the inlined style.
 std::string HtmlPageStart(const std::string& title);
+/// `text` as a JSON string (quoted) that is safe inside a <script> block: '<' is written \u003c.
+std::string JsonStringInHtml(const std::string& text);
 /// "now" as "YYYY-MM-DD HH:MM:SS UTC".
 std::string UtcNow();
 /// A number as the reports show it: up to 6 significant digits; NaN "not measured".

@@ -66,14 +66,28 @@ std::string Cell(const std::string& text, const std::string& cls = "") {
   return "<td" + (cls.empty() ? "" : " class=\"" + cls + "\"") + ">" + HtmlEscape(text) + "</td>";
 }
 
+// The table: the first kFirstRows rows as HTML (what a browser without script shows), and every
+// row as JSON, which study_report.js sorts and shows a page at a time: a 10,000-run study with
+// 50 figures would otherwise be half a million cells for the browser to lay out.
+constexpr std::size_t kFirstRows = 200;
+
 std::string TableHtml(const ResultsTable& table, const std::string& root) {
+  std::vector<std::string> columns{"id", "scenario", "seed"};
+  columns.insert(columns.end(), table.varied_keys.begin(), table.varied_keys.end());
+  columns.insert(columns.end(), {"status", "message"});
+  columns.insert(columns.end(), table.figure_names.begin(), table.figure_names.end());
+  columns.push_back("wall_s");
+  const std::size_t status_column = 3 + table.varied_keys.size();
   std::string html =
-      "<div class=\"results-wrap\"><table class=\"results\" id=\"results\">"
-      "<thead><tr><th>id</th><th>scenario</th><th>seed</th>";
-  for (const std::string& key : table.varied_keys) html += "<th>" + HtmlEscape(key) + "</th>";
-  html += "<th data-status>status</th><th>message</th>";
-  for (const std::string& f : table.figure_names) html += "<th>" + HtmlEscape(f) + "</th>";
-  html += "<th>wall_s</th></tr></thead>\n<tbody>\n";
+      "<div class=\"pager\" id=\"pager\"></div>\n"
+      "<div class=\"results-wrap\"><table class=\"results\" id=\"results\"><thead><tr>";
+  std::string json = "{\"columns\":[";
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    html += "<th>" + HtmlEscape(columns[c]) + "</th>";
+    json += (c ? "," : "") + JsonStringInHtml(columns[c]);
+  }
+  html += "</tr></thead>\n<tbody>\n";
+  json += "],\"status\":" + std::to_string(status_column) + ",\"rows\":[";
   // failures first, each group in run order
   std::vector<std::size_t> order(table.runs.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -82,30 +96,39 @@ std::string TableHtml(const ResultsTable& table, const std::string& root) {
   });
   for (std::size_t rank = 0; rank < order.size(); ++rank) {
     const RunRecord& run = table.runs[order[rank]];
-    const std::string status = RunStatusName(run.status);
-    html += "<tr class=\"run-" + status + "\" data-order=\"" + std::to_string(rank) + "\">";
-    const std::string link = "runs/" + run.id + "/" + ReportFileName();
-    std::error_code error;
-    if (fs::exists(root + "/" + link, error)) {
-      html += "<td><a href=\"" + HtmlEscape(link) + "\">" + HtmlEscape(run.id) + "</a></td>";
-    } else {
-      html += Cell(run.id);
-    }
-    html += Cell(run.scenario) + Cell(run.seed, "num");
-    for (const std::string& v : run.varied) html += Cell(v);
-    // sorted by rank, so that a click on status also puts failures first
-    html += "<td data-sort=\"" + std::to_string(StatusRank(run.status)) + "\">" +
-            HtmlEscape(status) + "</td>" + Cell(run.message);
+    std::vector<std::string> cells{run.id, run.scenario, run.seed};
+    cells.insert(cells.end(), run.varied.begin(), run.varied.end());
+    cells.insert(cells.end(), {RunStatusName(run.status), run.message});
     for (const std::string& name : table.figure_names) {
       const NamedFigure* f = run.Find(name);
-      const bool has = f != nullptr && f->value.has_value();
-      html += has ? Cell(FormatFigure(*f->value), "num") : "<td class=\"num\"></td>";
+      cells.push_back(f != nullptr && f->value ? FormatFigure(*f->value) : "");
     }
-    html += run.wall_s ? Cell(FormatFigure(*run.wall_s), "num") : "<td class=\"num\"></td>";
+    cells.push_back(run.wall_s ? FormatFigure(*run.wall_s) : "");
+    const std::string link = "runs/" + run.id + "/" + ReportFileName();
+    std::error_code error;
+    const bool linked = fs::exists(root + "/" + link, error);
+    json += std::string(rank ? "," : "") + "[" + (linked ? "1" : "0");
+    for (const std::string& cell : cells) json += "," + JsonStringInHtml(cell);
+    json += "]";
+    if (rank >= kFirstRows) continue;
+    html += "<tr class=\"run-" + cells[status_column] + "\">";
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      if (c == 0 && linked) {
+        html += "<td><a href=\"" + HtmlEscape(link) + "\">" + HtmlEscape(run.id) + "</a></td>";
+      } else {
+        const bool number = c == 2 || c > status_column + 1;
+        html += Cell(cells[c], number ? "num" : "");
+      }
+    }
     html += "</tr>\n";
   }
   html += "</tbody></table></div>\n";
-  return html;
+  if (order.size() > kFirstRows) {
+    html += "<noscript><p>The first " + std::to_string(kFirstRows) + " of " +
+            std::to_string(order.size()) + " runs; every run is in results.csv.</p></noscript>\n";
+  }
+  json += "]}";
+  return html + "<script type=\"application/json\" id=\"study-data\">" + json + "</script>\n";
 }
 
 std::string PlotsHtml(const std::string& root) {

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -81,12 +82,12 @@ TEST(StudyReportTest, FailuresFirstLinkedRunsPlotsAndTheStudyFile) {
   EXPECT_LT(ok0, ok2);
   // only the run with a report.html is linked
   EXPECT_EQ(html.find("href=\"runs/0000/"), std::string::npos);
-  EXPECT_NE(html.find("<th>haptics.stiffness_n_per_m</th><th data-status>status</th><th>message"
+  EXPECT_NE(html.find("<th>haptics.stiffness_n_per_m</th><th>status</th><th>message"
                       "</th><th>feedback.max_force_n</th><th>contact.first_contact_s</th><th>"
                       "wall_s</th>"),
             std::string::npos);
   EXPECT_NE(
-      html.find("<td>400</td><td data-sort=\"1\">failed</td><td>why &lt;not&gt;</td><td "
+      html.find("<td>400</td><td>failed</td><td>why &lt;not&gt;</td><td "
                 "class=\"num\">3.5</td><td class=\"num\">2.5</td><td class=\"num\">0.25</td>"),
       std::string::npos);
   // a figure not measured is an empty cell
@@ -96,7 +97,38 @@ TEST(StudyReportTest, FailuresFirstLinkedRunsPlotsAndTheStudyFile) {
             std::string::npos);
   EXPECT_NE(html.find("<pre>name: coupling\nscenarios: [box_press.yaml] # &lt;b&gt;\n</pre>"),
             std::string::npos);
-  EXPECT_NE(html.find("window.teleopReport.table = true"), std::string::npos);
+  // every run as JSON for the script, in the same order, linked or not, '<' kept out of it
+  EXPECT_NE(
+      html.find("<script type=\"application/json\" id=\"study-data\">{\"columns\":[\"id\","
+                "\"scenario\",\"seed\",\"haptics.stiffness_n_per_m\",\"status\",\"message\","
+                "\"feedback.max_force_n\",\"contact.first_contact_s\",\"wall_s\"],\"status\":4,"
+                "\"rows\":[[0,\"0003\",\"box_press\",\"7\",\"1600\",\"error\",\"why \\u003cnot>\","
+                "\"0\",\"\",\"0.25\"],[1,\"0001\","),
+      std::string::npos);
+  EXPECT_NE(html.find("report.table = true;"), std::string::npos);
+  EXPECT_EQ(html.find("<noscript>"), std::string::npos);
+}
+
+TEST(StudyReportTest, ALargeStudyHasItsFirst200RowsAsHtmlAndEveryRunAsJson) {
+  const std::string root = FreshDir("large");
+  ResultsTable table = Table();
+  const RunRecord one = table.runs[0];
+  table.runs.clear();
+  for (int i = 0; i < 1000; ++i) {
+    RunRecord r = one;
+    char id[8];
+    std::snprintf(id, sizeof(id), "%04d", i);
+    r.id = id;
+    table.runs.push_back(r);
+  }
+  Study study;
+  study.name = "large";
+  const std::string html = StudyReportHtml(study, table, root, "now");
+  EXPECT_NE(html.find("<td>0199</td>"), std::string::npos);
+  EXPECT_EQ(html.find("<td>0200</td>"), std::string::npos);
+  EXPECT_NE(html.find("[0,\"0999\",\"box_press\""), std::string::npos);
+  EXPECT_NE(html.find("<noscript><p>The first 200 of 1000 runs; every run is in results.csv."),
+            std::string::npos);
 }
 
 TEST(StudyReportTest, ASuiteListsItsScenarioFilesAndWritesAtomically) {

@@ -17,7 +17,8 @@
 //     pans them all, hovering shows values, a double-click restores the whole run;
 //   - --video: the <video> element loads its metadata and knows a finite, positive duration;
 //   - study: a click on a figure's header sorts the rows by it (ascending, then descending), the
-//     rows come failures first, and every link of the page resolves to an existing file;
+//     rows come failures first, every run's link resolves to an existing file, and with more runs
+//     than a page "next" shows the next ones;
 //   - run and study: every relative link and src resolves to an existing file.
 // --bench N loads the page N times, each in a new tab, and prints per load the milliseconds from
 // navigation start to the last chart drawn and to the load event (JSON on stdout).
@@ -301,7 +302,21 @@ async function checkStudy(page, args, problems, result) {
       }
     }
   }
-  result.runLinks = await page.evaluate(`document.querySelectorAll('#results a[href]').length`);
+  // every run's link (the table shows a page of the runs; the script lists them all)
+  const runLinks = await page.evaluate('(window.teleopReport.runLinks || []).map((u) => new URL(u, location.href).href)');
+  result.runLinks = runLinks.length;
+  for (const link of runLinks) {
+    if (!fs.existsSync(fileURLToPath(link))) problems.push(`a run's link to a missing file: ${link}`);
+  }
+  const runs = await page.evaluate('window.teleopReport.runs');
+  if (runs !== before.length && before.length !== 200) problems.push(`${before.length} rows shown of ${runs} runs`);
+  if (runs > before.length) {
+    // the next page: the rows after the first page
+    await page.evaluate(`Array.from(document.querySelectorAll('#pager button')).find((b) => b.textContent.startsWith('next')).click()`);
+    const next = await rows();
+    if (next.length === 0 || next[0][0] === before[0][0]) problems.push('"next" did not show the next page of runs');
+    result.pages = true;
+  }
   result.images = await page.evaluate(`Array.from(document.images).filter((i) => i.complete && i.naturalWidth > 0).length + '/' + document.images.length`);
   const [shown, all] = result.images.split('/').map(Number);
   if (shown !== all) problems.push(`${all - shown} of ${all} plot images did not load`);
