@@ -484,7 +484,7 @@ std::string ScalarText(const YAML::Node& node) {
 }
 
 // the figure rows of one summary object: its top-level numbers under "run", then each group
-void FigureTables(const YAML::Node& object, const std::string& heading_prefix, std::string* html) {
+void FigureTables(const YAML::Node& object, std::string* html) {
   std::string run_rows;
   for (const auto& entry : object) {
     const std::string key = entry.first.Scalar();
@@ -496,7 +496,7 @@ void FigureTables(const YAML::Node& object, const std::string& heading_prefix, s
     *html += "<table class=\"figures\"><caption>" + HtmlEscape(title) + "</caption>\n<tbody>\n" +
              rows + "</tbody></table>\n";
   };
-  if (!run_rows.empty()) table(heading_prefix + "run", run_rows);
+  if (!run_rows.empty()) table("run", run_rows);
   for (const auto& entry : object) {
     const std::string key = entry.first.Scalar();
     if (IsMetadata(key) || !entry.second.IsMap()) continue;
@@ -505,7 +505,7 @@ void FigureTables(const YAML::Node& object, const std::string& heading_prefix, s
       rows += "<tr><td>" + HtmlEscape(figure.first.Scalar()) + "</td><td class=\"num\">" +
               HtmlEscape(FormatFigure(NumberOf(figure.second))) + "</td></tr>\n";
     }
-    table(heading_prefix + key, rows);
+    table(key, rows);
   }
 }
 
@@ -514,7 +514,8 @@ std::string BoundText(const YAML::Node& node) {
   return std::isfinite(v) ? FormatFigure(v) : "—";
 }
 
-std::string SummaryHtml(const YAML::Node& summary, bool* all_ok) {
+// the expectations' verdict and table, then the warnings
+std::string ExpectationsHtml(const YAML::Node& summary) {
   std::string html;
   const YAML::Node expectations = summary["expectations"];
   std::size_t failed = 0, total = 0;
@@ -532,7 +533,6 @@ std::string SummaryHtml(const YAML::Node& summary, bool* all_ok) {
               HtmlEscape(ScalarText(e["reason"])) + "</td></tr>\n";
     }
   }
-  *all_ok = failed == 0;
   html += "<section id=\"expectations\"><h2>Expectations</h2>\n";
   if (total == 0) {
     html += "<p>The scenario has no expectations.</p>\n";
@@ -553,16 +553,20 @@ std::string SummaryHtml(const YAML::Node& summary, bool* all_ok) {
     for (const YAML::Node& w : warnings) html += "<li>" + HtmlEscape(ScalarText(w)) + "</li>\n";
     html += "</ul></section>\n";
   }
+  return html;
+}
 
-  html += "<section id=\"summary\"><h2>Summary</h2>\n<div class=\"tables\">\n";
-  FigureTables(summary, "", &html);
+// every figure, grouped as summary.json groups them, the variants' after the run's
+std::string FiguresHtml(const YAML::Node& summary) {
+  std::string html = "<section id=\"summary\"><h2>Summary</h2>\n<div class=\"tables\">\n";
+  FigureTables(summary, &html);
   html += "</div>\n";
   const YAML::Node variants = summary["variants"];
   if (variants && variants.IsMap()) {
     for (const auto& variant : variants) {
       html +=
           "<h3>Variant " + HtmlEscape(variant.first.Scalar()) + "</h3>\n<div class=\"tables\">\n";
-      FigureTables(variant.second, "", &html);
+      FigureTables(variant.second, &html);
       html += "</div>\n";
     }
   }
@@ -667,9 +671,7 @@ std::string RunReportHtml(const RunReportSpec& spec) {
   html += "<nav><a href=\"#expectations\">expectations</a> <a href=\"#plots\">plots</a>";
   if (video) html += " <a href=\"#video\">video</a>";
   html += " <a href=\"#summary\">summary</a> <a href=\"#scenario\">scenario</a></nav></header>\n";
-  bool all_ok = true;
-  const std::string summary_html = SummaryHtml(summary, &all_ok);
-  html += "<main>\n" + summary_html.substr(0, summary_html.find("<section id=\"summary\">"));
+  html += "<main>\n" + ExpectationsHtml(summary);
 
   html += "<section id=\"plots\"><h2>Plots</h2>\n";
   if (!log) {
@@ -695,7 +697,7 @@ std::string RunReportHtml(const RunReportSpec& spec) {
         "<section id=\"video\"><h2>Video</h2>\n"
         "<video controls preload=\"metadata\" src=\"video.mp4\"></video>\n</section>\n";
   }
-  html += summary_html.substr(summary_html.find("<section id=\"summary\">"));
+  html += FiguresHtml(summary);
   html +=
       "<section id=\"scenario\"><h2>Resolved scenario</h2>\n<details><summary>"
       "scenario.resolved.yaml</summary>\n<pre>" +
