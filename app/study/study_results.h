@@ -4,10 +4,12 @@
 ///   <root>/study.resolved.yaml           every run's id, scenario file, seed and overrides
 ///   <root>/results.csv, results.json     a row per run (results_table.h specifies results.csv)
 ///   <root>/plots/*.png                   the study's plot: entries (study_plots.h)
+///   <root>/report.html                   the study's page (study_report.h), unless --no-report
 ///   <root>/runs/<id>/summary.json        the run's summary, as `teleop run` writes it
 ///   <root>/runs/<id>/scenario.resolved.yaml
 ///   <root>/runs/<id>/result.json         how the run ended, written by the launcher after it
 ///   <root>/runs/<id>/log.csv             with --keep logs or all; plots/ and video.mp4 with all
+///   <root>/runs/<id>/report.html         the run's page (app/report/html_report.h)
 ///
 /// result.json is the record that a run finished: {"id": "0003", "status": "ok" | "failed" |
 /// "error", "message": "...", "exit_code": 0, "wall_s": 0.31}. It is written (atomically) by the
