@@ -91,6 +91,9 @@ add_executable(app_tests
   app/qp_ipopt_test.cc
   app/recorded_trace_test.cc
   app/report_test.cc
+  app/html_report_test.cc
+  app/series_decimation_test.cc
+  app/study_report_test.cc
   app/scenario_loader_test.cc
   app/resolved_rate_ik_kdl_test.cc
   app/scene_model_test.cc
@@ -145,6 +148,7 @@ add_executable(integration_tests
   integration/baseline_test.cc
   integration/interrupt_test.cc
   integration/run_outcome_test.cc
+  integration/run_report_test.cc
   integration/sweep_test.cc
   integration/scenario_regression_test.cc
 )
@@ -188,6 +192,26 @@ foreach(study IN ITEMS "coupling_stability 168" "command_rate 60" "filter_tuning
       ${TELEOP_TEST_TMPDIR}/shipped_study_${name})
   set_tests_properties(shipped_study_${name} PROPERTIES LABELS unit TIMEOUT 120)
 endforeach()
+
+# the reports in a real browser: headless Chromium (Debian's chromium) driven by Node over the
+# DevTools protocol (tests/js/browser_check.mjs); the video case needs a build that renders
+find_program(TELEOP_CHROMIUM chromium)
+find_program(TELEOP_NODE node)
+if(TELEOP_CHROMIUM AND TELEOP_NODE)
+  set(_browser_cases seiko study)
+  if(TELEOP_WITH_RENDER)
+    list(APPEND _browser_cases box_press)
+  endif()
+  foreach(case IN LISTS _browser_cases)
+    add_test(NAME browser_report_${case}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/js/browser_report_test.sh $<TARGET_FILE:teleop>
+        ${PROJECT_SOURCE_DIR} ${TELEOP_TEST_TMPDIR}/browser_report_${case} ${case})
+    set_tests_properties(browser_report_${case} PROPERTIES LABELS browser TIMEOUT 120
+      ENVIRONMENT "CHROMIUM=${TELEOP_CHROMIUM}")
+  endforeach()
+else()
+  message(STATUS "chromium or node not found: the browser tests of the reports are off")
+endif()
 
 # render: off-screen frames and video, only in builds that can render
 if(TELEOP_WITH_RENDER)
