@@ -49,6 +49,8 @@ add_library(teleop_app STATIC
   report/csv_log_writer.cc
   report/json_writer.cc
   report/junit_writer.cc
+  report/mcap_writer.cc
+  report/ros2_messages.cc
   report/gnuplot.cc
   report/plots.cc
   report/udp_telemetry.cc
@@ -62,6 +64,7 @@ add_library(teleop_app STATIC
   run/interrupt.cc
   run/realtime_priority.cc
   run/rig_model.cc
+  run/run_mcap.cc
   run/scenario_runner.cc
   run/seiko_metrics.cc
   run/session.cc
@@ -90,6 +93,12 @@ target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURC
 target_link_libraries(teleop_app
   PUBLIC teleop_core teleop_dynamixel_protocol teleop_build_info mujoco::mujoco yaml-cpp
   PRIVATE ${urdfdom_LIBRARIES} CLI11::CLI11 Threads::Threads teleop_warnings)
+
+# run.mcap's chunk compression (app/report/mcap_writer.h): Debian's libzstd-dev and liblz4-dev
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET GLOBAL libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET GLOBAL liblz4)
+target_link_libraries(teleop_app PRIVATE PkgConfig::ZSTD PkgConfig::LZ4)
 
 # rendering: OSMesa (software GL) for MuJoCo's off-screen buffer, ffmpeg for the video
 if(TELEOP_WITH_RENDER)

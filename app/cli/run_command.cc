@@ -93,6 +93,10 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
   run->add_flag("--quiet", options->quiet, "no progress line");
   run->add_flag("--render", options->render, "also write video.mp4 (off-screen, H.264)");
   run->add_flag("--no-plots", options->no_plots, "skip plots/*.png");
+  run->add_flag("--no-mcap", options->no_mcap, "skip run.mcap (the log as ROS 2 topics)");
+  run->add_option("--mcap-compression", options->mcap_compression,
+                  "run.mcap's chunk compression: zstd (default), lz4 or none")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}));
   run->callback([options, run] { options->telemetry_given = run->count("--telemetry") > 0; });
   run->add_option("--telemetry", options->telemetry,
                   "stream the log columns live as JSON datagrams in PlotJuggler's UDP server "
@@ -168,6 +172,10 @@ int RunOne(const Scenario& scenario, const std::string& out_dir, const RunComman
   run.trace_path = options.record_trace;
   run.render = options.render;
   run.plots = !options.no_plots;
+  run.mcap = !options.no_mcap;
+  run.mcap_compression = options.mcap_compression == "lz4"    ? McapCompression::kLz4
+                         : options.mcap_compression == "none" ? McapCompression::kNone
+                                                              : McapCompression::kZstd;
   run.telemetry_url = options.telemetry;
   if (options.telemetry_given && run.telemetry_url.empty())
     run.telemetry_url = kDefaultTelemetryUrl;

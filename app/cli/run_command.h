@@ -17,6 +17,8 @@ struct RunCommandOptions {
   bool quiet{false};
   bool render{false};           ///< --render
   bool no_plots{false};         ///< --no-plots
+  bool no_mcap{false};          ///< --no-mcap
+  std::string mcap_compression{"zstd"};  ///< --mcap-compression
   std::string telemetry;        ///< --telemetry udp://host:port
   bool telemetry_given{false};  ///< --telemetry appeared (maybe without a value)
   int telemetry_every{10};      ///< --telemetry-every N

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -12,12 +13,14 @@
 
 #include "app/build_info.h"
 #include "app/model/source_tree.h"
+#include "app/model/urdf_chain_loader.h"
 #include "app/report/atomic_file.h"
 #include "app/report/csv_log_writer.h"
 #include "app/report/json_writer.h"
 #include "app/report/plots.h"
 #include "app/report/udp_telemetry.h"
 #include "app/run/realtime_priority.h"
+#include "app/run/run_mcap.h"
 #include "app/run/tick_log.h"
 #include "app/run/tick_sinks.h"
 #include "app/scenario/scenario_loader.h"
@@ -73,6 +76,27 @@ class CreatedFolders {
 void Remove(const std::string& path) {
   std::error_code error;
   fs::remove(path, error);
+}
+
+// the text of a file the model has read already (the URDF, for /robot_description)
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw ModelError(path + ": cannot read");
+  return text;
+}
+
+// run.mcap's "teleop.summary" metadata: the figures as shortest round-trip text
+McapMetadata SummaryMetadata(const Scenario& scenario, const RunResult& result) {
+  McapMetadata summary = {{"scenario", scenario.name},
+                          {"version", BuildVersion()},
+                          {"interrupted", result.interrupted ? "true" : "false"}};
+  for (const auto& [name, value] : result.figures) {
+    std::string text;
+    AppendNumber(value, &text);
+    summary.emplace_back(name, std::move(text));
+  }
+  return summary;
 }
 
 // {"a.b": 1, "a.c": 2, "d": 3} → {"a": {"b": 1, "c": 2}, "d": 3}: consecutive figures share groups
@@ -332,11 +356,25 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     window = OpenViewer(*model, options, live.get());
   }
 
+  const bool write_mcap = options.write_outputs && options.write_log && options.mcap;
+  RunMcapConfig mcap_config;
+  if (write_mcap) {
+    mcap_config.robot_description = ReadText(scenario.robot.urdf);
+    mcap_config.link_frames = UrdfChildLinks(mcap_config.robot_description, model->chain());
+    mcap_config.writer.library = std::string("teleop ") + BuildVersion();
+    mcap_config.writer.compression = options.mcap_compression;
+  }
+
   CreatedFolders folders;
   std::unique_ptr<CsvLogWriter> log;
+  std::unique_ptr<RunMcap> mcap;
   if (options.write_outputs) folders.Create(result.out_dir);
   if (options.write_outputs && options.write_log) {
     log = std::make_unique<CsvLogWriter>(result.out_dir + "/log.csv", columns);
+  }
+  if (write_mcap) {
+    mcap = std::make_unique<RunMcap>(result.out_dir + "/run.mcap", model->chain(), columns,
+                                     std::move(mcap_config));
   }
   std::unique_ptr<CsvLogWriter> trace;
   if (!options.trace_path.empty()) {
@@ -350,6 +388,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   // a loop on the wall clock must not wait for the disk
   if (session.paced()) {
     if (log) log->WriteInBackground();
+    if (mcap) mcap->WriteInBackground();
     if (trace) trace->WriteInBackground();
   }
   const TickLog tick_log(model->chain(), &session.pipeline().ik());
@@ -362,6 +401,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   DeviceSink device(&session);
   std::unique_ptr<TelemetrySink> telemetry_sink;
   std::unique_ptr<LogSink> log_sink;
+  std::unique_ptr<McapSink> mcap_sink;
   std::unique_ptr<TraceSink> trace_sink;
   std::unique_ptr<ProgressSink> progress;
   std::unique_ptr<ViewerSink> viewer;
@@ -387,6 +427,10 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   if (log) {
     log_sink = std::make_unique<LogSink>(tick_log, log.get(), scenario.rates.log_every);
     sinks.push_back(log_sink.get());
+  }
+  if (mcap) {
+    mcap_sink = std::make_unique<McapSink>(tick_log, mcap.get(), scenario.rates.log_every);
+    sinks.push_back(mcap_sink.get());
   }
   if (trace) {
     trace_sink = std::make_unique<TraceSink>(trace.get());
@@ -461,6 +505,11 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
       log->Commit();
     } else {
       Remove(result.out_dir + "/log.csv");
+    }
+    if (mcap) {
+      mcap->Commit(SummaryMetadata(scenario, result));
+    } else {
+      Remove(result.out_dir + "/run.mcap");
     }
     WriteFileAtomically(result.out_dir + "/scenario.resolved.yaml", ResolvedYaml(scenario));
     WriteFileAtomically(result.out_dir + "/summary.json", SummaryJson(scenario, result));

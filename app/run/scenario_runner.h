@@ -2,6 +2,8 @@
 /// Runs a scenario headless and writes its outputs:
 ///   <out>/scenario.resolved.yaml   every value used
 ///   <out>/log.csv                  one row per logged tick (TickLog's columns)
+///   <out>/run.mcap                 the same rows as ROS 2 topics (app/run/run_mcap.h), with
+///                                  the summary's figures in its "teleop.summary" metadata
 ///   <out>/summary.json             the figures, warnings, variants and expectations; with
 ///                                  "interrupted": true when a signal ended the run early
 ///   <out>/video.mp4                with rendering: H.264 at render.fps of simulated time
@@ -23,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "app/report/mcap_writer.h"
 #include "app/run/rig_model.h"
 #include "app/run/run_metrics.h"
 #include "app/run/session.h"
@@ -39,6 +42,8 @@ struct RunOptions {
   bool video{true};
   bool write_log{true};  ///< false: no log.csv, and so no plots (a study keeping summaries)
   bool plots{true};      ///< draw plots/*.png from the log (gnuplot)
+  bool mcap{true};       ///< also write run.mcap beside log.csv (--no-mcap: not)
+  McapCompression mcap_compression{McapCompression::kZstd};  ///< its chunks' compression
   /// udp://A.B.C.D:PORT: stream every telemetry_every-th tick's log row as a JSON datagram
   std::string telemetry_url;
   int telemetry_every{10};

@@ -28,6 +28,8 @@ TickLog::TickLog(const SerialChain& chain, const PipelineIk* ik) : ik_(ik) {
   AddXyz("ee", &columns_);
   for (const RevoluteJoint& j : chain.joints()) columns_.push_back("q/" + j.name);
   for (const RevoluteJoint& j : chain.joints()) columns_.push_back("q_cmd/" + j.name);
+  for (const RevoluteJoint& j : chain.joints()) columns_.push_back("qd/" + j.name);
+  for (const RevoluteJoint& j : chain.joints()) columns_.push_back("effort/" + j.name);
   for (const char* c : {"contact/fx", "contact/fy", "contact/fz", "contact/in"}) {
     columns_.push_back(c);
   }
@@ -53,6 +55,8 @@ void TickLog::Fill(const StylusSample& sample, const RobotState& robot, const Pi
   p = PutXyz(robot.X_BE.translation(), p);
   p = PutJoints(robot.q, p);
   p = PutJoints(out.command.q_goal, p);
+  p = PutJoints(robot.qdot, p);
+  p = PutJoints(robot.effort, p);
   p = PutXyz(robot.f_contact_B, p);
   *p++ = robot.in_contact ? 1.0 : 0.0;
   p = PutXyz(out.f_D, p);

@@ -4,7 +4,7 @@
 /// that knows the column order.
 ///
 ///   t, stylus/x|y|z, stylus_filtered/x|y|z, target/x|y|z, expected/x|y|z, ee/x|y|z,
-///   q/<joint>, q_cmd/<joint>, contact/fx|fy|fz, contact/in, feedback/x|y|z, feedback_raw/x|y|z,
+///   q/<joint>, q_cmd/<joint>, qd/<joint>, effort/<joint>, contact/fx|fy|fz, contact/in, feedback/x|y|z, feedback_raw/x|y|z,
 ///   feedback/saturated, feedback/ramp, clutch, fresh, ik/sigma_min, status/<stage>
 /// and then the columns the pipeline's IK stage declares (PipelineIk::LogColumns; with the SEIKO
 /// solver seiko/q/<joint>, seiko/tau/<joint>, seiko/lambda/x|y|z, seiko/target_n, ...).

@@ -142,6 +142,15 @@ void LogSink::OnTick(const TickView& tick) {
   log_->WriteRow(row_.data(), row_.size());
 }
 
+McapSink::McapSink(const TickLog& tick_log, RunMcap* mcap, int log_every)
+    : tick_log_(tick_log), mcap_(mcap), log_every_(log_every), row_(tick_log.columns().size()) {}
+
+void McapSink::OnTick(const TickView& tick) {
+  if (tick.index % log_every_ != 0) return;
+  tick_log_.Fill(*tick.sample, *tick.robot, *tick.out, row_.data());
+  mcap_->WriteRow(row_.data(), row_.size());
+}
+
 TelemetrySink::TelemetrySink(const TickLog& tick_log, UdpTelemetry* telemetry)
     : tick_log_(tick_log), telemetry_(telemetry), row_(tick_log.columns().size()) {}
 

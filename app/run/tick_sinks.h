@@ -8,6 +8,7 @@
 ///                    stiffness, transparency, saturation and lag): in every run
 ///   SeikoSink        SeikoMetrics (seiko.*)
 ///   LogSink          log.csv, one row every log_every ticks (TickLog's columns); no figures
+///   McapSink         run.mcap, the same rows as ROS 2 topics (app/run/run_mcap.h); no figures
 ///   TelemetrySink    the log row as a UDP datagram (telemetry.sent, telemetry.dropped)
 ///   TraceSink        the stylus samples as a recorded trace; no figures
 ///   VideoSink        video.mp4 (render.frames, render.fps); encoded by Complete()
@@ -31,6 +32,7 @@
 #include "app/report/csv_log_writer.h"
 #include "app/report/udp_telemetry.h"
 #include "app/run/interaction_metrics.h"
+#include "app/run/run_mcap.h"
 #include "app/run/seiko_metrics.h"
 #include "app/run/session.h"
 #include "app/run/tick_log.h"
@@ -106,6 +108,19 @@ class LogSink final : public TickSink {
  private:
   const TickLog& tick_log_;
   CsvLogWriter* log_;
+  int log_every_;
+  std::vector<double> row_;
+};
+
+class McapSink final : public TickSink {
+ public:
+  /// `mcap` must outlive the sink; its columns are `tick_log`'s.
+  McapSink(const TickLog& tick_log, RunMcap* mcap, int log_every);
+  void OnTick(const TickView& tick) override;
+
+ private:
+  const TickLog& tick_log_;
+  RunMcap* mcap_;
   int log_every_;
   std::vector<double> row_;
 };
