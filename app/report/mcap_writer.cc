@@ -35,14 +35,20 @@ enum Opcode : std::uint8_t {
 };
 constexpr std::size_t kRecordPrefix = 9;  // opcode + u64 length
 
-std::array<std::uint32_t, 256> MakeCrcTable() {
-  std::array<std::uint32_t, 256> table{};
+// slicing-by-8 (Intel's "Slicing-by-8" CRC, Kounavis & Berry 2005): table[k][b] is the CRC of
+// byte b followed by k zero bytes, so eight input bytes cost eight look-ups and no serial chain
+using CrcTables = std::array<std::array<std::uint32_t, 256>, 8>;
+CrcTables MakeCrcTables() {
+  CrcTables t{};
   for (std::uint32_t i = 0; i < 256; ++i) {
     std::uint32_t c = i;
     for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    table[i] = c;
+    t[0][i] = c;
   }
-  return table;
+  for (std::uint32_t i = 0; i < 256; ++i) {
+    for (int k = 1; k < 8; ++k) t[k][i] = (t[k - 1][i] >> 8) ^ t[0][t[k - 1][i] & 0xFFu];
+  }
+  return t;
 }
 
 void PutBytes(Bytes* b, const void* data, std::size_t size) {
@@ -81,10 +87,18 @@ void EndRecord(Bytes* b, std::size_t at) {
 }  // namespace
 
 std::uint32_t Crc32Update(std::uint32_t crc, const void* data, std::size_t size) {
-  static const std::array<std::uint32_t, 256> table = MakeCrcTable();
+  static const CrcTables t = MakeCrcTables();
   const auto* p = static_cast<const std::uint8_t*>(data);
   std::uint32_t c = ~crc;
-  for (std::size_t i = 0; i < size; ++i) c = table[(c ^ p[i]) & 0xFFu] ^ (c >> 8);
+  for (; size >= 8; size -= 8, p += 8) {
+    std::uint32_t lo, hi;
+    std::memcpy(&lo, p, 4);
+    std::memcpy(&hi, p + 4, 4);
+    lo ^= c;
+    c = t[7][lo & 0xFF] ^ t[6][(lo >> 8) & 0xFF] ^ t[5][(lo >> 16) & 0xFF] ^ t[4][lo >> 24] ^
+        t[3][hi & 0xFF] ^ t[2][(hi >> 8) & 0xFF] ^ t[1][(hi >> 16) & 0xFF] ^ t[0][hi >> 24];
+  }
+  for (; size > 0; --size, ++p) c = t[0][(c ^ *p) & 0xFFu] ^ (c >> 8);
   return ~c;
 }
 

@@ -38,7 +38,8 @@
 ///                  byte from summary_start through the Footer's summary_offset_start field
 ///   magic
 ///
-/// CRC-32 is the standard one (reflected polynomial 0xEDB88320, as zlib's crc32): our own table.
+/// CRC-32 is the standard one (reflected polynomial 0xEDB88320, as zlib's crc32): our own tables
+/// (slicing-by-8).
 ///
 /// Contract
 /// - The file is "<path>.partial" until Commit() renames it (AtomicFile): a writer destroyed
@@ -83,8 +84,9 @@ struct McapWriterOptions {
   McapCompression compression{McapCompression::kZstd};
   /// a chunk closes when its uncompressed records reach this size
   std::size_t chunk_bytes{1 << 20};
-  /// zstd's level (1 fastest; chosen by tests/bench/mcap_bench.sh)
-  int zstd_level{3};
+  /// zstd's level: 1, chosen by tests/bench/mcap_bench.sh (on box_press level 3 is 1 % smaller
+  /// and 3 points slower; the levels up to 15 are no smaller)
+  int zstd_level{1};
   /// Throws std::invalid_argument naming the field.
   void Validate() const;
 };

@@ -2,6 +2,8 @@
 
 #include <urdf_parser/urdf_parser.h>
 
+#include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "app/report/ros2_messages.h"
@@ -22,12 +24,27 @@ std::string QosProfiles(int depth, int durability) {
 constexpr int kTransientLocal = 1;
 constexpr int kVolatile = 2;
 
+// `v` rounded to the nearest double with kDerivedMantissaBits significant bits: the values the
+// file derives from the chain's FK (not log columns) carry no more than that, so their low bytes
+// are zeros that compress (2^-37 relative: 1e-11 m over a metre, far below the FK's own error)
+constexpr int kDerivedMantissaBits = 37;
+double RoundDerived(double v) {
+  if (!std::isfinite(v)) return v;
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, 8);
+  constexpr int kDrop = 52 - (kDerivedMantissaBits - 1);
+  bits += std::uint64_t{1} << (kDrop - 1);
+  bits &= ~((std::uint64_t{1} << kDrop) - 1);
+  std::memcpy(&v, &bits, 8);
+  return v;
+}
+
 void Quaternion(const Eigen::Matrix3d& R, double q_xyzw[4]) {
   const Eigen::Quaterniond q(R);
-  q_xyzw[0] = q.x();
-  q_xyzw[1] = q.y();
-  q_xyzw[2] = q.z();
-  q_xyzw[3] = q.w();
+  q_xyzw[0] = RoundDerived(q.x());
+  q_xyzw[1] = RoundDerived(q.y());
+  q_xyzw[2] = RoundDerived(q.z());
+  q_xyzw[3] = RoundDerived(q.w());
 }
 
 }  // namespace
@@ -42,8 +59,10 @@ struct RunMcap::Layout {
   std::vector<std::string> joint_names;
   std::vector<std::string> frames;  // base, the six links, the tip
   std::array<Ros2Transform, kNumArmJoints + 1> transforms;
+  std::array<Eigen::Quaterniond, kNumArmJoints> q_PJ;  // each joint's fixed offset rotation
+  Eigen::Quaterniond q_LE;
   double position[kNumArmJoints], velocity[kNumArmJoints], effort_n_m[kNumArmJoints],
-      command[kNumArmJoints];
+      command[kNumArmJoints], last_command[kNumArmJoints];
 };
 
 std::vector<std::string> UrdfChildLinks(const std::string& urdf_text, const SerialChain& chain) {
@@ -100,9 +119,17 @@ RunMcap::RunMcap(const std::string& path, const SerialChain& chain,
     l.transforms[i].parent_frame = &l.frames[i];
     l.transforms[i].child_frame = &l.frames[i + 1];
   }
+  for (int i = 0; i < kNumArmJoints; ++i) {
+    const RevoluteJoint& j = chain.joint(i);
+    l.q_PJ[i] = Eigen::Quaterniond(j.X_PJ.linear());
+    for (int k = 0; k < 3; ++k) l.transforms[i].translation[k] = RoundDerived(j.X_PJ.translation()[k]);
+  }
   // the tip is welded to the last link
   const Eigen::Isometry3d& X_LE = chain.X_LE();
-  for (int k = 0; k < 3; ++k) l.transforms[kNumArmJoints].translation[k] = X_LE.translation()[k];
+  l.q_LE = Eigen::Quaterniond(X_LE.linear());
+  for (int k = 0; k < 3; ++k) {
+    l.transforms[kNumArmJoints].translation[k] = RoundDerived(X_LE.translation()[k]);
+  }
   Quaternion(X_LE.linear(), l.transforms[kNumArmJoints].rotation_xyzw);
 
   writer_ = std::make_unique<McapWriter>(path, config_.writer);
@@ -148,7 +175,7 @@ void RunMcap::WriteRow(const double* row, std::size_t count) {
   const Ros2Time stamp = Ros2TimeFromNanoseconds(ns);
   const std::string& base = l.frames.front();
   const std::string none;
-  JointVector q;
+  double q[kNumArmJoints];
   for (int i = 0; i < kNumArmJoints; ++i) {
     q[i] = l.position[i] = row[l.q[i]];
     l.velocity[i] = row[l.qd[i]];
@@ -158,9 +185,13 @@ void RunMcap::WriteRow(const double* row, std::size_t count) {
   WriteJointState(stamp, none, l.joint_names, l.position, l.velocity, l.effort_n_m,
                   w.BeginMessage(l.joint_states, ns, ns));
   w.EndMessage();
-  WriteJointState(stamp, none, l.joint_names, l.command, nullptr, nullptr,
-                  w.BeginMessage(l.joint_commands, ns, ns));
-  w.EndMessage();
+  // the command stream runs at command_hz: a command is published when it changes (bit for bit)
+  if (rows_ == 0 || std::memcmp(l.command, l.last_command, sizeof(l.command)) != 0) {
+    WriteJointState(stamp, none, l.joint_names, l.command, nullptr, nullptr,
+                    w.BeginMessage(l.joint_commands, ns, ns));
+    w.EndMessage();
+    std::memcpy(l.last_command, l.command, sizeof(l.command));
+  }
 
   const double identity[4] = {0.0, 0.0, 0.0, 1.0};
   WritePoseStamped(stamp, config_.device_frame, row + l.stylus, identity,
@@ -168,8 +199,21 @@ void RunMcap::WriteRow(const double* row, std::size_t count) {
   w.EndMessage();
   WritePoseStamped(stamp, base, row + l.target, identity, w.BeginMessage(l.target_pose, ns, ns));
   w.EndMessage();
-  double q_BE[4];
-  Quaternion(chain_.Forward(q).linear(), q_BE);
+  // FK as quaternions: each link in its parent is X_PJ · Rot(axis, q) (SerialChain's
+  // convention, core/kinematics/serial_chain.h), its translation the fixed X_PJ's
+  Eigen::Quaterniond q_BL = Eigen::Quaterniond::Identity();
+  for (int i = 0; i < kNumArmJoints; ++i) {
+    const Eigen::Quaterniond q_PL = l.q_PJ[i] * Eigen::Quaterniond(Eigen::AngleAxisd(q[i], chain_.joint(i).axis_J));
+    q_BL = q_BL * q_PL;
+    double* r = l.transforms[i].rotation_xyzw;
+    r[0] = RoundDerived(q_PL.x());
+    r[1] = RoundDerived(q_PL.y());
+    r[2] = RoundDerived(q_PL.z());
+    r[3] = RoundDerived(q_PL.w());
+  }
+  const Eigen::Quaterniond q_BE_ = (q_BL * l.q_LE).normalized();
+  const double q_BE[4] = {RoundDerived(q_BE_.x()), RoundDerived(q_BE_.y()), RoundDerived(q_BE_.z()),
+                          RoundDerived(q_BE_.w())};
   WritePoseStamped(stamp, base, row + l.ee, q_BE, w.BeginMessage(l.ee_pose, ns, ns));
   w.EndMessage();
 
@@ -180,14 +224,6 @@ void RunMcap::WriteRow(const double* row, std::size_t count) {
                      w.BeginMessage(l.feedback_wrench, ns, ns));
   w.EndMessage();
 
-  // each link in its parent: X_PJ · Rot(axis, q) (core/kinematics/serial_chain.h)
-  for (int i = 0; i < kNumArmJoints; ++i) {
-    const RevoluteJoint& j = chain_.joint(i);
-    const Eigen::Isometry3d X = j.X_PJ * Eigen::AngleAxisd(q[i], j.axis_J);
-    Ros2Transform& x = l.transforms[i];
-    for (int k = 0; k < 3; ++k) x.translation[k] = X.translation()[k];
-    Quaternion(X.linear(), x.rotation_xyzw);
-  }
   WriteTfMessage(stamp, l.transforms.data(), l.transforms.size(), w.BeginMessage(l.tf, ns, ns));
   w.EndMessage();
   ++rows_;

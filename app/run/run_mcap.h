@@ -11,7 +11,9 @@
 /// Topics (stamps and log times = the row's t, simulated time; frames: B = the chain's base
 /// frame, named after its URDF link; D = the haptic device's frame, `device_frame`):
 ///   /joint_states       sensor_msgs/msg/JointState  q/<joint>, qd/<joint>, effort/<joint>
-///   /joint_commands     sensor_msgs/msg/JointState  q_cmd/<joint> (position only)
+///   /joint_commands     sensor_msgs/msg/JointState  q_cmd/<joint> (position only), with the
+///                       first row and then when it changes (bit for bit): the command stream
+///                       runs at command_hz, and each command holds until the next
 ///   /stylus/pose        geometry_msgs/msg/PoseStamped  stylus/x|y|z in D
 ///   /target/pose        geometry_msgs/msg/PoseStamped  target/x|y|z in B
 ///   /ee/pose            geometry_msgs/msg/PoseStamped  ee/x|y|z in B, orientation FK(q) in B
@@ -22,11 +24,13 @@
 ///   /robot_description  std_msgs/msg/String  the URDF, once at t = 0 (transient_local, as
 ///                       robot_state_publisher offers it)
 /// The stylus and the target are positions only: their orientation is the identity quaternion.
+/// What the file derives from FK (/tf, /ee/pose's orientation) is rounded to 37 significant bits
+/// (2^-37 relative), which halves its compressed size; the log's columns are stored exact.
 /// The summary goes into a Metadata record "teleop.summary" at Commit.
 ///
 /// WriteRow takes any sequence of rows with the columns given at construction; each value is
 /// stored as the same double (non-finite values too), so the file reads back to the rows
-/// (stamps: NanosecondsFromSeconds(t)).
+/// (stamps: NanosecondsFromSeconds(t); q_cmd: the last /joint_commands at or before the row).
 
 #include <memory>
 #include <string>

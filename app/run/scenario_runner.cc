@@ -383,12 +383,15 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     trace = std::make_unique<CsvLogWriter>(options.trace_path, TraceSink::Columns());
   }
 
+  // run.mcap's compression runs beside the loop, paced or not: a paced loop must not wait for
+  // it, and an unpaced run ends sooner with it on another core (tests/bench/mcap_bench.sh)
+  if (mcap) mcap->WriteInBackground();
+
   // the run: one session, its sinks in summary order
   Session session(model, PacingOf(options));
   // a loop on the wall clock must not wait for the disk
   if (session.paced()) {
     if (log) log->WriteInBackground();
-    if (mcap) mcap->WriteInBackground();
     if (trace) trace->WriteInBackground();
   }
   const TickLog tick_log(model->chain(), &session.pipeline().ik());

@@ -99,12 +99,21 @@ for (const chunk of reader.chunkIndexes) {
 const rows = log.rows.length;
 const stats = reader.statistics;
 check(stats !== undefined, "no Statistics record");
-check(stats.messageCount === BigInt(8 * rows + 1), `messageCount ${stats.messageCount} for ${rows} rows`);
+// /joint_commands: the first row's command, then each change (bit for bit)
+const commandColumns = jointNames.map((j) => col(`q_cmd/${j}`));
+const bitsOf = (v) => { const b = new DataView(new ArrayBuffer(8)); b.setFloat64(0, v, true); return b.getBigUint64(0, true); };
+let commands = 0;
+for (let i = 0; i < rows; ++i) {
+  if (i === 0 || commandColumns.some((c) => bitsOf(log.rows[i][c]) !== bitsOf(log.rows[i - 1][c]))) ++commands;
+}
+const expectedCount = (topic) => topic === "/robot_description" ? 1 : topic === "/joint_commands" ? commands : rows;
+const totalMessages = 7 * rows + commands + 1;
+check(stats.messageCount === BigInt(totalMessages), `messageCount ${stats.messageCount} for ${rows} rows`);
 check(stats.channelCount === 9 && stats.schemaCount === 5, `channels ${stats.channelCount} schemas ${stats.schemaCount}`);
 check(stats.chunkCount === reader.chunkIndexes.length, `chunkCount ${stats.chunkCount}`);
 for (const [id, count] of stats.channelMessageCounts) {
   const topic = reader.channelsById.get(id).topic;
-  check(count === BigInt(topic === "/robot_description" ? 1 : rows), `${topic}: ${count} messages`);
+  check(count === BigInt(expectedCount(topic)), `${topic}: ${count} messages`);
 }
 
 // the metadata: rosbag2's and the summary
@@ -177,7 +186,7 @@ function quatMul(a, b) {
 }
 
 for (const topic of expectedTopics) {
-  const n = topic === "/robot_description" ? 1 : rows;
+  const n = expectedCount(topic);
   check(byTopic.get(topic).length === n, `${topic}: ${byTopic.get(topic).length} messages, expected ${n}`);
 }
 const description = byTopic.get("/robot_description")[0];
@@ -186,12 +195,15 @@ check(description?.message.logTime === 0n && description.decoded.data.includes("
 
 const xyz = ["x", "y", "z"];
 let maxTfError = 0;
+let command = -1;  // the /joint_commands message in force
 for (let i = 0; i < rows; ++i) {
   const row = log.rows[i];
   const t = row[col("t")];
   const get = (topic) => byTopic.get(topic)[i];
+  const commandsSoFar = byTopic.get("/joint_commands");
+  if (command + 1 < commandsSoFar.length && commandsSoFar[command + 1].message.logTime === nsOf(t)) ++command;
   for (const topic of expectedTopics) {
-    if (topic === "/robot_description") continue;
+    if (topic === "/robot_description" || topic === "/joint_commands") continue;
     const e = get(topic);
     if (!e) continue;
     checkStamp(e, t, `${topic} row ${i}`);
@@ -204,7 +216,8 @@ for (let i = 0; i < rows; ++i) {
     cmpVec(Array.from(js.velocity), jointNames.map((j) => row[col(`qd/${j}`)]), `/joint_states ${i} velocity`);
     cmpVec(Array.from(js.effort), jointNames.map((j) => row[col(`effort/${j}`)]), `/joint_states ${i} effort`);
   }
-  const jc = get("/joint_commands")?.decoded;
+  const jc = commandsSoFar[command]?.decoded;
+  check(jc !== undefined, `/joint_commands: none in force at row ${i}`);
   if (jc) {
     cmpVec(Array.from(jc.position), jointNames.map((j) => row[col(`q_cmd/${j}`)]), `/joint_commands ${i}`);
     check(jc.velocity.length === 0 && jc.effort.length === 0, `/joint_commands ${i}: velocity, effort empty`);
@@ -217,7 +230,7 @@ for (let i = 0; i < rows; ++i) {
     if (topic !== "/ee/pose") {
       cmpVec([o.x, o.y, o.z, o.w], [0, 0, 0, 1], `${topic} ${i} orientation`);
     } else {
-      check(Math.abs(Math.hypot(o.x, o.y, o.z, o.w) - 1) < 1e-12, `/ee/pose ${i}: unit quaternion`);
+      check(Math.abs(Math.hypot(o.x, o.y, o.z, o.w) - 1) < 1e-10, `/ee/pose ${i}: unit quaternion`);
     }
   }
   for (const [topic, values] of [["/contact/wrench", vec(row, "contact", ["fx", "fy", "fz"])],
@@ -272,7 +285,7 @@ function streamRead(data) {
   return { messages, footer, done: stream.done() };
 }
 const whole = streamRead(bytes);
-check(whole.done && whole.footer && whole.messages === 8 * rows + 1,
+check(whole.done && whole.footer && whole.messages === totalMessages,
       `stream reader: done ${whole.done}, ${whole.messages} messages`);
 
 // ---- a cut file is rejected, never read as a shorter valid file -------------------------------
