@@ -84,6 +84,7 @@ add_executable(app_tests
   app/filter_command_test.cc
   app/kdl_agreement_test.cc
   app/latest_value_test.cc
+  app/mcap_writer_test.cc
   app/model_agreement_test.cc
   app/mujoco_robot_test.cc
   app/mujoco_world_test.cc
@@ -91,6 +92,8 @@ add_executable(app_tests
   app/qp_ipopt_test.cc
   app/recorded_trace_test.cc
   app/report_test.cc
+  app/ros2_messages_test.cc
+  app/run_mcap_test.cc
   app/scenario_loader_test.cc
   app/resolved_rate_ik_kdl_test.cc
   app/scene_model_test.cc
@@ -120,7 +123,8 @@ add_executable(app_tests
 )
 target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(app_tests PRIVATE teleop_app teleop_test_support teleop_kdl_support
-  teleop_ipopt_support GTest::gtest_main teleop_warnings)
+  teleop_ipopt_support GTest::gtest_main teleop_warnings
+  PkgConfig::ZSTD PkgConfig::LZ4)  # tests/app/mcap_test_reader.h decompresses the chunks
 gtest_discover_tests(app_tests PROPERTIES LABELS unit ENVIRONMENT "${TELEOP_TEST_ENV}"
   DISCOVERY_TIMEOUT 30)
 
