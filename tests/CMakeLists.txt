@@ -234,3 +234,24 @@ add_subdirectory(bench)
 
 # fuzz: libFuzzer targets built with clang++, each fuzzed briefly by ctest (label fuzz)
 add_subdirectory(fuzz)
+
+# run.mcap read by independent readers: Node.js with Foxglove's @mcap/core, @foxglove/rosmsg and
+# @foxglove/rosmsg2-serialization (tests/js: package.json and its lock file, installed by
+# scripts/setup.sh) validate a run's file and decode every message against its log.csv
+find_program(TELEOP_NODE node)
+if(TELEOP_NODE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/js/node_modules/@mcap/core)
+  foreach(check IN ITEMS "box_press_zstd box_press zstd" "box_press_lz4 box_press lz4"
+                         "seiko_press_zstd seiko_press zstd")
+    separate_arguments(check)
+    list(GET check 0 name)
+    list(GET check 1 scenario)
+    list(GET check 2 compression)
+    add_test(NAME mcap_${name}
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/js/mcap_check.sh $<TARGET_FILE:teleop> ${TELEOP_NODE}
+        ${TELEOP_TEST_TMPDIR}/mcap_${name} ${PROJECT_SOURCE_DIR}/scenarios/${scenario}.yaml
+        ${compression} --set duration_s=1)
+    set_tests_properties(mcap_${name} PROPERTIES LABELS mcap TIMEOUT 120)
+  endforeach()
+else()
+  message(STATUS "node or tests/js/node_modules missing (scripts/setup.sh): no mcap tests")
+endif()
