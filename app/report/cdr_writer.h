@@ -19,41 +19,56 @@ namespace teleop::app {
 
 class CdrWriter {
  public:
-  /// Appends the encapsulation header to `out`; alignment counts from after it.
-  explicit CdrWriter(std::vector<std::uint8_t>* out) : out_(out) {
+  /// Appends the encapsulation header to `out`; alignment counts from after it. `out` grows in
+  /// steps of kSlackBytes while the message is written (one zero-filling resize per step, not
+  /// per field) and is cut back to the message's end when the writer goes.
+  explicit CdrWriter(std::vector<std::uint8_t>* out) : out_(out), at_(out->size()) {
     static constexpr std::uint8_t kHeader[4] = {0x00, 0x01, 0x00, 0x00};
     Raw(kHeader, 4);
-    origin_ = out_->size();
+    origin_ = at_;
   }
+  ~CdrWriter() { out_->resize(at_); }
+  CdrWriter(const CdrWriter&) = delete;
+  CdrWriter& operator=(const CdrWriter&) = delete;
 
   void Int32(std::int32_t v) { Aligned(&v, 4); }
   void Uint32(std::uint32_t v) { Aligned(&v, 4); }
   void Float64(double v) { Aligned(&v, 8); }
   void String(const char* text, std::size_t size) {
     Uint32(static_cast<std::uint32_t>(size + 1));
-    Raw(text, size);
-    out_->push_back(0);
+    Grow(size + 1);
+    if (size > 0) std::memcpy(out_->data() + at_, text, size);
+    out_->data()[at_ + size] = 0;
+    at_ += size + 1;
   }
   void String(const std::string& s) { String(s.data(), s.size()); }
   /// A sequence's element count (the elements follow).
   void SequenceLength(std::size_t n) { Uint32(static_cast<std::uint32_t>(n)); }
 
   /// Bytes written after the encapsulation header.
-  std::size_t size() const { return out_->size() - origin_; }
+  std::size_t size() const { return at_ - origin_; }
 
  private:
+  static constexpr std::size_t kSlackBytes = 512;
+  void Grow(std::size_t n) {
+    if (at_ + n > out_->size()) out_->resize(at_ + n + kSlackBytes);
+  }
   void Aligned(const void* v, std::size_t n) {
     const std::size_t pad = (n - size() % n) % n;
-    out_->resize(out_->size() + pad, 0);
-    Raw(v, n);
+    Grow(pad + n);
+    std::uint8_t* p = out_->data() + at_;
+    std::memset(p, 0, pad);
+    std::memcpy(p + pad, v, n);
+    at_ += pad + n;
   }
   void Raw(const void* data, std::size_t n) {
-    const std::size_t at = out_->size();
-    out_->resize(at + n);
-    if (n > 0) std::memcpy(out_->data() + at, data, n);
+    Grow(n);
+    std::memcpy(out_->data() + at_, data, n);
+    at_ += n;
   }
 
   std::vector<std::uint8_t>* out_;
+  std::size_t at_;  // the end of what is written; out_ may hold slack beyond it
   std::size_t origin_{0};
 };
 

@@ -197,12 +197,16 @@ std::vector<std::uint8_t>* McapWriter::BeginMessage(std::uint16_t channel_id,
                                 " was never added");
   }
   Bytes* b = &current_.records;
-  message_start_ = BeginRecord(b, kMessage);
+  message_start_ = b->size();
   message_channel_ = channel_id;
-  Put<std::uint16_t>(b, channel_id);
-  Put<std::uint32_t>(b, static_cast<std::uint32_t>(channel_counts_[channel_id]));
-  Put<std::uint64_t>(b, log_time_ns);
-  Put<std::uint64_t>(b, publish_time_ns);
+  // opcode, length (patched by EndMessage), channel_id, sequence, log_time, publish_time
+  std::uint8_t head[kRecordPrefix + 2 + 4 + 8 + 8] = {kMessage};
+  const auto sequence = static_cast<std::uint32_t>(channel_counts_[channel_id]);
+  std::memcpy(head + 9, &channel_id, 2);
+  std::memcpy(head + 11, &sequence, 4);
+  std::memcpy(head + 15, &log_time_ns, 8);
+  std::memcpy(head + 23, &publish_time_ns, 8);
+  PutBytes(b, head, sizeof(head));
   if (current_.index.size() < channel_counts_.size()) current_.index.resize(channel_counts_.size());
   current_.index[channel_id].push_back({log_time_ns, message_start_});
   if (!current_.has_messages || log_time_ns < current_.start_ns) current_.start_ns = log_time_ns;

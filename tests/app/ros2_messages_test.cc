@@ -21,11 +21,15 @@ std::vector<std::uint8_t> DoubleBytes(double v) {
 
 TEST(CdrWriter, AlignsFromAfterTheEncapsulationHeader) {
   std::vector<std::uint8_t> out = {0xAA};  // a record's bytes before the message
-  CdrWriter cdr(&out);
-  cdr.Uint32(7);
-  cdr.Float64(1.0);  // at offset 4 after the header: 4 bytes of padding first
-  cdr.String("ab");
-  cdr.Float64(-2.0);  // after the string (offset 16 + 4 + 3 = 23): 1 byte of padding
+  std::size_t size = 0;
+  {
+    CdrWriter cdr(&out);
+    cdr.Uint32(7);
+    cdr.Float64(1.0);  // at offset 4 after the header: 4 bytes of padding first
+    cdr.String("ab");
+    cdr.Float64(-2.0);  // after the string (offset 16 + 4 + 3 = 23): 1 byte of padding
+    size = cdr.size();
+  }  // the writer's slack is cut off as it goes
   std::vector<std::uint8_t> want = {0xAA, 0x00, 0x01, 0x00, 0x00, 7, 0, 0, 0, 0, 0, 0, 0};
   for (std::uint8_t b : DoubleBytes(1.0)) want.push_back(b);
   for (std::uint8_t b : std::initializer_list<std::uint8_t>{3, 0, 0, 0, 'a', 'b', 0, 0}) {
@@ -33,7 +37,7 @@ TEST(CdrWriter, AlignsFromAfterTheEncapsulationHeader) {
   }
   for (std::uint8_t b : DoubleBytes(-2.0)) want.push_back(b);
   EXPECT_EQ(out, want);
-  EXPECT_EQ(cdr.size(), want.size() - 5);
+  EXPECT_EQ(size, want.size() - 5);
 }
 
 TEST(Ros2Messages, JointStateIsByteExact) {

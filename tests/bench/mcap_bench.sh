@@ -2,8 +2,10 @@
 # What writing run.mcap costs a run, and its size against log.csv (README, "Bars"):
 #   tests/bench/mcap_bench.sh [TELEOP] [SCENARIO] [REPETITIONS] [-- extra run options]
 # runs `teleop run SCENARIO --no-plots --quiet` REPETITIONS times with run.mcap and as many with
-# --no-mcap, alternating, and prints the median wall time of each (whole process), the overhead
-# and the two files' sizes. Bars: overhead at most 10 %, run.mcap at most half of log.csv.
+# --no-mcap, alternating, and prints the median wall time of each (whole process) and its CPU
+# time (user + system, all threads: what a loaded machine pays), the overheads and the two files'
+# sizes. Bars: overhead at most 10 %, run.mcap at most half of log.csv. The wall time counts only
+# on an idle machine (run.mcap's compression runs on a thread of its own).
 set -eu
 teleop=${1:-build/app/teleop}
 scenario=${2:-scenarios/box_press.yaml}
@@ -13,14 +15,13 @@ repetitions=${3:-7}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/mcap_bench.XXXXXX")
 trap 'rm -rf "$dir"' EXIT
 
-# the wall time of one run, in seconds
+# "wall cpu" of one run, in seconds
 run() {
   out=$dir/$1
   shift
-  start=$(date +%s.%N)
-  "$teleop" run "$scenario" --no-plots --quiet --out "$out" "$@" >/dev/null 2>&1 || true
-  end=$(date +%s.%N)
-  echo "$end - $start" | bc
+  /usr/bin/time -f "%e %U %S" -o "$dir/time" "$teleop" run "$scenario" --no-plots --quiet \
+    --out "$out" "$@" >/dev/null 2>&1 || true
+  awk '{printf "%s %.3f\n", $1, $2 + $3}' "$dir/time"
 }
 median() { sort -n | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'; }
 
@@ -32,14 +33,18 @@ while [ "$i" -lt "$repetitions" ]; do
   run without --no-mcap "$@" >>"$dir/without.times"
   i=$((i + 1))
 done
-with=$(median <"$dir/with.times")
-without=$(median <"$dir/without.times")
+with=$(cut -d' ' -f1 "$dir/with.times" | median)
+without=$(cut -d' ' -f1 "$dir/without.times" | median)
+with_cpu=$(cut -d' ' -f2 "$dir/with.times" | median)
+without_cpu=$(cut -d' ' -f2 "$dir/without.times" | median)
 mcap_bytes=$(stat -c %s "$dir/with/run.mcap")
 csv_bytes=$(stat -c %s "$dir/with/log.csv")
 echo "$scenario, median of $repetitions runs (--no-plots):"
-echo "  with run.mcap    $with s"
-echo "  with --no-mcap   $without s"
-echo "  overhead         $(echo "scale=1; 100 * ($with - $without) / $without" | bc) %  (bar: 10 %)"
+echo "  wall  with run.mcap $with s, --no-mcap $without s:" \
+  "$(echo "scale=1; 100 * ($with - $without) / $without" | bc) %  (bar: 10 %)"
+echo "  CPU   with run.mcap $with_cpu s, --no-mcap $without_cpu s:" \
+  "$(echo "scale=1; 100 * ($with_cpu - $without_cpu) / $without_cpu" | bc) %"
+echo "  load  $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
 echo "  run.mcap         $mcap_bytes bytes"
 echo "  log.csv          $csv_bytes bytes"
 echo "  run.mcap/log.csv $(echo "scale=3; $mcap_bytes / $csv_bytes" | bc)  (bar: 0.5)"
