@@ -348,10 +348,9 @@ void McapWriter::WriteChunk(Block* block) {
       break;
     case McapCompression::kZstd: {
       compressed_.resize(ZSTD_compressBound(records.size()));
-      const std::size_t n =
-          ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_ctx_), compressed_.data(),
-                            compressed_.size(), records.data(), records.size(),
-                            options_.zstd_level);
+      const std::size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_ctx_),
+                                              compressed_.data(), compressed_.size(),
+                                              records.data(), records.size(), options_.zstd_level);
       if (ZSTD_isError(n)) {
         failed_ = true;
         error_ = file_.path() + ": zstd compression failed (" + ZSTD_getErrorName(n) + ")";
@@ -452,7 +451,8 @@ void McapWriter::Commit() {
   auto group = [&](std::uint8_t opcode, const auto& write) {
     const std::size_t from = summary.size();
     write();
-    if (summary.size() > from) groups.push_back({opcode, summary_start + from, summary.size() - from});
+    if (summary.size() > from)
+      groups.push_back({opcode, summary_start + from, summary.size() - from});
   };
   group(kSchema, [&] { PutBytes(&summary, schema_records_.data(), schema_records_.size()); });
   group(kChannel, [&] { PutBytes(&summary, channel_records_.data(), channel_records_.size()); });

@@ -168,7 +168,7 @@ class McapWriter {
   AtomicFile file_;
   McapWriterOptions options_;
   std::vector<std::uint8_t> schema_records_, channel_records_;  // for the summary
-  std::vector<std::uint64_t> channel_counts_;                  // by channel id
+  std::vector<std::uint64_t> channel_counts_;                   // by channel id
   std::uint64_t message_count_{0}, start_ns_{0}, end_ns_{0};
   std::size_t message_start_{0};  // the open message's record start in current_.records
   std::uint16_t message_channel_{0};
@@ -189,9 +189,9 @@ class McapWriter {
   // the handover
   std::mutex mutex_;
   std::condition_variable queued_, drained_;
-  std::deque<Block> full_;     // guarded by mutex_
-  std::vector<Block> spare_;   // guarded by mutex_
-  bool finishing_{false};      // guarded by mutex_
+  std::deque<Block> full_;    // guarded by mutex_
+  std::vector<Block> spare_;  // guarded by mutex_
+  bool finishing_{false};     // guarded by mutex_
   std::thread thread_;
   bool committed_{false};
 };

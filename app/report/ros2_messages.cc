@@ -78,15 +78,21 @@ std::string Ros2SchemaText(Ros2Type type) {
     case Ros2Type::kJointState:
       return WithDependencies(kJointState, {header, time});
     case Ros2Type::kPoseStamped:
-      return WithDependencies(kPoseStamped, {header, time, {"geometry_msgs/msg/Pose", kPose},
-                                             {"geometry_msgs/msg/Point", kPoint}, quaternion});
+      return WithDependencies(kPoseStamped, {header,
+                                             time,
+                                             {"geometry_msgs/msg/Pose", kPose},
+                                             {"geometry_msgs/msg/Point", kPoint},
+                                             quaternion});
     case Ros2Type::kWrenchStamped:
       return WithDependencies(kWrenchStamped,
                               {header, time, {"geometry_msgs/msg/Wrench", kWrench}, vector3});
     case Ros2Type::kTfMessage:
       return WithDependencies(kTfMessage,
-                              {{"geometry_msgs/msg/TransformStamped", kTransformStamped}, header,
-                               time, {"geometry_msgs/msg/Transform", kTransform}, vector3,
+                              {{"geometry_msgs/msg/TransformStamped", kTransformStamped},
+                               header,
+                               time,
+                               {"geometry_msgs/msg/Transform", kTransform},
+                               vector3,
                                quaternion});
     case Ros2Type::kString:
       break;
@@ -138,7 +144,8 @@ void WriteWrenchStamped(Ros2Time stamp, const std::string& frame_id, const doubl
   WriteDoubles(torque, 3, &cdr);
 }
 
-void WriteTfMessage(Ros2Time stamp, const Ros2Transform* transforms, std::size_t n, std::vector<std::uint8_t>* out) {
+void WriteTfMessage(Ros2Time stamp, const Ros2Transform* transforms, std::size_t n,
+                    std::vector<std::uint8_t>* out) {
   CdrWriter cdr(out);
   cdr.SequenceLength(n);
   for (std::size_t i = 0; i < n; ++i) {

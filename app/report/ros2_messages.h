@@ -55,7 +55,8 @@ struct Ros2Transform {
   double rotation_xyzw[4]{0, 0, 0, 1};
 };
 /// tf2_msgs/msg/TFMessage: `n` transforms, all stamped `stamp`.
-void WriteTfMessage(Ros2Time stamp, const Ros2Transform* transforms, std::size_t n, std::vector<std::uint8_t>* out);
+void WriteTfMessage(Ros2Time stamp, const Ros2Transform* transforms, std::size_t n,
+                    std::vector<std::uint8_t>* out);
 /// std_msgs/msg/String.
 void WriteStringMessage(const std::string& data, std::vector<std::uint8_t>* out);
 

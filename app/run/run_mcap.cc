@@ -77,7 +77,9 @@ std::vector<std::string> UrdfChildLinks(const std::string& urdf_text, const Seri
 
 RunMcap::RunMcap(const std::string& path, const SerialChain& chain,
                  const std::vector<std::string>& columns, RunMcapConfig config)
-    : chain_(chain), config_(std::move(config)), layout_(std::make_unique<Layout>()),
+    : chain_(chain),
+      config_(std::move(config)),
+      layout_(std::make_unique<Layout>()),
       num_columns_(columns.size()) {
   auto column = [&columns](const std::string& name) {
     for (std::size_t i = 0; i < columns.size(); ++i) {
@@ -122,7 +124,8 @@ RunMcap::RunMcap(const std::string& path, const SerialChain& chain,
   for (int i = 0; i < kNumArmJoints; ++i) {
     const RevoluteJoint& j = chain.joint(i);
     l.q_PJ[i] = Eigen::Quaterniond(j.X_PJ.linear());
-    for (int k = 0; k < 3; ++k) l.transforms[i].translation[k] = RoundDerived(j.X_PJ.translation()[k]);
+    for (int k = 0; k < 3; ++k)
+      l.transforms[i].translation[k] = RoundDerived(j.X_PJ.translation()[k]);
   }
   // the tip is welded to the last link
   const Eigen::Isometry3d& X_LE = chain.X_LE();
@@ -203,7 +206,8 @@ void RunMcap::WriteRow(const double* row, std::size_t count) {
   // convention, core/kinematics/serial_chain.h), its translation the fixed X_PJ's
   Eigen::Quaterniond q_BL = Eigen::Quaterniond::Identity();
   for (int i = 0; i < kNumArmJoints; ++i) {
-    const Eigen::Quaterniond q_PL = l.q_PJ[i] * Eigen::Quaterniond(Eigen::AngleAxisd(q[i], chain_.joint(i).axis_J));
+    const Eigen::Quaterniond q_PL =
+        l.q_PJ[i] * Eigen::Quaterniond(Eigen::AngleAxisd(q[i], chain_.joint(i).axis_J));
     q_BL = q_BL * q_PL;
     double* r = l.transforms[i].rotation_xyzw;
     r[0] = RoundDerived(q_PL.x());

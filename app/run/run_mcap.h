@@ -60,8 +60,8 @@ class RunMcap {
   /// Opens `path` (AtomicFile) and writes the schemas, channels, the "rosbag2" metadata and
   /// /robot_description. `columns`: the rows' columns (TickLog's); those named in the file
   /// comment must be there. Throws OutputError, or std::invalid_argument naming a missing column.
-  RunMcap(const std::string& path, const SerialChain& chain, const std::vector<std::string>& columns,
-          RunMcapConfig config);
+  RunMcap(const std::string& path, const SerialChain& chain,
+          const std::vector<std::string>& columns, RunMcapConfig config);
   ~RunMcap();
 
   /// Compression and writing on a thread of their own (McapWriter::WriteInBackground).

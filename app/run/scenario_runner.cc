@@ -341,8 +341,8 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   std::unique_ptr<UdpTelemetry> telemetry;
   if (!options.telemetry_url.empty()) {
     try {
-      telemetry =
-          std::make_unique<UdpTelemetry>(options.telemetry_url, columns, options.telemetry_every);
+      telemetry = std::make_unique<UdpTelemetry>(
+          options.telemetry_url, TelemetrySink::Columns(columns), options.telemetry_every);
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(std::string("--telemetry: ") + e.what());
     }

@@ -151,12 +151,32 @@ void McapSink::OnTick(const TickView& tick) {
   mcap_->WriteRow(row_.data(), row_.size());
 }
 
+namespace {
+bool Streamed(const std::string& column) {
+  return column.rfind("qd/", 0) != 0 && column.rfind("effort/", 0) != 0;
+}
+}  // namespace
+
+std::vector<std::string> TelemetrySink::Columns(const std::vector<std::string>& log_columns) {
+  std::vector<std::string> columns;
+  for (const std::string& c : log_columns) {
+    if (Streamed(c)) columns.push_back(c);
+  }
+  return columns;
+}
+
 TelemetrySink::TelemetrySink(const TickLog& tick_log, UdpTelemetry* telemetry)
-    : tick_log_(tick_log), telemetry_(telemetry), row_(tick_log.columns().size()) {}
+    : tick_log_(tick_log), telemetry_(telemetry), row_(tick_log.columns().size()) {
+  for (std::size_t i = 0; i < tick_log.columns().size(); ++i) {
+    if (Streamed(tick_log.columns()[i])) streamed_.push_back(i);
+  }
+  sent_.resize(streamed_.size());
+}
 
 void TelemetrySink::OnTick(const TickView& tick) {
   tick_log_.Fill(*tick.sample, *tick.robot, *tick.out, row_.data());
-  telemetry_->Send(row_.data());
+  for (std::size_t k = 0; k < streamed_.size(); ++k) sent_[k] = row_[streamed_[k]];
+  telemetry_->Send(sent_.data());
 }
 
 const std::vector<std::string>& TelemetrySink::FigureNames() {

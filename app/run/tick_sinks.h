@@ -127,6 +127,10 @@ class McapSink final : public TickSink {
 
 class TelemetrySink final : public TickSink {
  public:
+  /// The log's columns it streams: all but qd/<joint> and effort/<joint> (they are in run.mcap's
+  /// /joint_states), so a row of the longest numbers stays within a 2 kB datagram.
+  static std::vector<std::string> Columns(const std::vector<std::string>& log_columns);
+  /// `telemetry`'s columns must be Columns(tick_log.columns()).
   TelemetrySink(const TickLog& tick_log, UdpTelemetry* telemetry);
   void OnTick(const TickView& tick) override;
   void Finish(RunReport* report) override;
@@ -135,7 +139,8 @@ class TelemetrySink final : public TickSink {
  private:
   const TickLog& tick_log_;
   UdpTelemetry* telemetry_;
-  std::vector<double> row_;
+  std::vector<double> row_, sent_;
+  std::vector<std::size_t> streamed_;  // the log columns streamed, in order
 };
 
 class TraceSink final : public TickSink {

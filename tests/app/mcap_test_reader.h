@@ -93,8 +93,7 @@ class McapCursor {
   std::size_t at_{0};
 };
 
-inline std::vector<McapRecord> McapRecords(const std::uint8_t* p, std::size_t n,
-                                           std::size_t base) {
+inline std::vector<McapRecord> McapRecords(const std::uint8_t* p, std::size_t n, std::size_t base) {
   std::vector<McapRecord> records;
   McapCursor c(p, n);
   while (c.left() > 0) {

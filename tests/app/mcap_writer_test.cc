@@ -34,9 +34,9 @@ TEST(Crc32, IsTheStandardCheckValue) {
   const std::string text = "The quick brown fox jumps over the lazy dog";
   EXPECT_EQ(Crc32Update(0, text.data(), text.size()), 0x414FA339u);
   for (std::size_t split = 0; split <= text.size(); ++split) {
-    EXPECT_EQ(Crc32Update(Crc32Update(0, text.data(), split), text.data() + split,
-                          text.size() - split),
-              0x414FA339u);
+    EXPECT_EQ(
+        Crc32Update(Crc32Update(0, text.data(), split), text.data() + split, text.size() - split),
+        0x414FA339u);
   }
 }
 
@@ -107,9 +107,8 @@ TEST(McapWriter, RecordsReadBackInTheSpecificationsLayout) {
   // Footer: the file's opcodes in order
   std::vector<int> opcodes;
   for (const test::McapRecord& r : m.top) opcodes.push_back(r.opcode);
-  const std::vector<int> want = {0x01, 0x06, 0x0C, 0x06, 0x07, 0x07, 0x0C, 0x0F,
-                                 0x03, 0x04, 0x04, 0x0B, 0x08, 0x08, 0x0D, 0x0D,
-                                 0x0E, 0x0E, 0x0E, 0x0E, 0x0E, 0x02};
+  const std::vector<int> want = {0x01, 0x06, 0x0C, 0x06, 0x07, 0x07, 0x0C, 0x0F, 0x03, 0x04, 0x04,
+                                 0x0B, 0x08, 0x08, 0x0D, 0x0D, 0x0E, 0x0E, 0x0E, 0x0E, 0x0E, 0x02};
   EXPECT_EQ(opcodes, want);
   EXPECT_EQ(m.chunk_compressions, (std::vector<std::string>{"", ""}));
 }

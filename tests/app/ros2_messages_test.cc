@@ -45,16 +45,16 @@ TEST(Ros2Messages, JointStateIsByteExact) {
   const double position[2] = {0.5, -1.25};
   const double velocity[2] = {std::numeric_limits<double>::quiet_NaN(), 3.0};
   WriteJointState({12, 345}, "", {"ab", "c"}, position, velocity, nullptr, &out);
-  std::vector<std::uint8_t> want = {0, 1, 0, 0,              // encapsulation
-                                    12, 0, 0, 0, 89, 1, 0, 0,  // stamp: sec, nanosec
-                                    1, 0, 0, 0, 0,             // frame_id "" (its NUL)
-                                    0, 0, 0,                   // pad to 4
-                                    2, 0, 0, 0,                // 2 names
-                                    3, 0, 0, 0, 'a', 'b', 0,   // "ab"
-                                    0,                         // pad
-                                    2, 0, 0, 0, 'c', 0,        // "c"
-                                    0, 0,                      // pad
-                                    2, 0, 0, 0};               // 2 positions at offset 40
+  std::vector<std::uint8_t> want = {0,  1, 0, 0,                  // encapsulation
+                                    12, 0, 0, 0, 89,  1,   0, 0,  // stamp: sec, nanosec
+                                    1,  0, 0, 0, 0,               // frame_id "" (its NUL)
+                                    0,  0, 0,                     // pad to 4
+                                    2,  0, 0, 0,                  // 2 names
+                                    3,  0, 0, 0, 'a', 'b', 0,     // "ab"
+                                    0,                            // pad
+                                    2,  0, 0, 0, 'c', 0,          // "c"
+                                    0,  0,                        // pad
+                                    2,  0, 0, 0};                 // 2 positions at offset 40
   for (double v : position) {
     for (std::uint8_t b : DoubleBytes(v)) want.push_back(b);
   }
@@ -93,8 +93,8 @@ TEST(Ros2Messages, PoseWrenchTfAndStringLayouts) {
 
   out.clear();
   WriteStringMessage("<robot/>", &out);
-  const std::vector<std::uint8_t> want = {0, 1, 0, 0, 9, 0, 0, 0, '<', 'r', 'o', 'b',
-                                          'o', 't', '/', '>', 0};
+  const std::vector<std::uint8_t> want = {0,   1,   0,   0,   9,   0,   0,   0, '<',
+                                          'r', 'o', 'b', 'o', 't', '/', '>', 0};
   EXPECT_EQ(out, want);
 }
 
@@ -102,9 +102,9 @@ TEST(Ros2Messages, SchemasListEachDependencyOnceAfterADelimiter) {
   const std::string delimiter = std::string(80, '=') + "\nMSG: ";
   const std::string pose = Ros2SchemaText(Ros2Type::kPoseStamped);
   EXPECT_EQ(pose.rfind("std_msgs/msg/Header header\nPose pose\n", 0), 0u) << pose;
-  for (const char* dep : {"std_msgs/msg/Header", "builtin_interfaces/msg/Time",
-                          "geometry_msgs/msg/Pose", "geometry_msgs/msg/Point",
-                          "geometry_msgs/msg/Quaternion"}) {
+  for (const char* dep :
+       {"std_msgs/msg/Header", "builtin_interfaces/msg/Time", "geometry_msgs/msg/Pose",
+        "geometry_msgs/msg/Point", "geometry_msgs/msg/Quaternion"}) {
     const std::string line = delimiter + dep + "\n";
     EXPECT_NE(pose.find(line), std::string::npos) << dep;
     EXPECT_EQ(pose.find(line), pose.rfind(line)) << dep;

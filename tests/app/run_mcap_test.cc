@@ -10,10 +10,13 @@
 #include <limits>
 #include <random>
 
+#include "app/build_info.h"
 #include "app/model/source_tree.h"
 #include "app/model/urdf_chain_loader.h"
 #include "app/report/ros2_messages.h"
+#include "app/run/scenario_runner.h"
 #include "app/run/tick_log.h"
+#include "app/scenario/scenario_loader.h"
 #include "tests/app/mcap_test_reader.h"
 
 namespace teleop::app {
@@ -179,8 +182,8 @@ TEST(RunMcap, AnyRowsReadBackExactly) {
     {
       CdrReader cdr(by[channel["/tf"]][r]->data);
       ASSERT_EQ(cdr.Get<std::uint32_t>(), 7u);
-      const std::vector<std::string> frames = {"base_link", "l1", "l2", "l3", "l4",
-                                               "l5",        "l6", "ee_gripper_link"};
+      const std::vector<std::string> frames = {"base_link", "l1", "l2", "l3",
+                                               "l4",        "l5", "l6", "ee_gripper_link"};
       for (int k = 0; k < 7; ++k) {
         EXPECT_EQ(header(&cdr, ns), frames[k]);
         EXPECT_EQ(cdr.String(), frames[k + 1]);
@@ -280,6 +283,42 @@ TEST(RunMcap, TheChildLinksComeFromTheUrdf) {
   EXPECT_EQ(UrdfChildLinks(text, f.chain),
             (std::vector<std::string>{"shoulder_link", "upper_arm_link", "upper_forearm_link",
                                       "lower_forearm_link", "wrist_link", "gripper_link"}));
+}
+
+}  // namespace
+}  // namespace teleop::app
+
+namespace teleop::app {
+namespace {
+
+TEST(RunMcap, ARunWritesItBesideTheLogAndNoMcapRemovesAnEarlierOne) {
+  const std::string dir = ::testing::TempDir() + "/run_mcap_test/run";
+  fs::remove_all(dir);
+  const Scenario scenario =
+      LoadScenario(SourceTreeRoot() + "/scenarios/box_press.yaml", {"duration_s=0.05"});
+  RunOptions options;
+  options.out_dir = dir;
+  options.plots = false;
+  options.mcap_compression = McapCompression::kLz4;
+  const RunResult result = RunScenario(scenario, options);
+  const test::McapContents m = test::ReadMcapFile(dir + "/run.mcap");
+  EXPECT_EQ(m.chunk_compressions.front(), "lz4");
+  EXPECT_EQ(m.library, std::string("teleop ") + BuildVersion());
+  // 50 rows of 7 topics, the commands, the URDF
+  std::size_t joint_states = 0;
+  for (const test::McapMessage& msg : m.messages) joint_states += msg.channel == 0;
+  EXPECT_EQ(joint_states, 50u);
+  const std::map<std::string, std::string>& summary = m.metadata.at("teleop.summary");
+  EXPECT_EQ(summary.at("scenario"), "box_press");
+  EXPECT_EQ(summary.at("ticks"), "50");
+  EXPECT_EQ(summary.at("interrupted"), "false");
+  EXPECT_EQ(std::stod(summary.at("tracking.rmse_m")),
+            FigureValue(result.figures, "tracking.rmse_m"));
+
+  options.mcap = false;
+  RunScenario(scenario, options);
+  EXPECT_TRUE(fs::exists(dir + "/log.csv"));
+  EXPECT_FALSE(fs::exists(dir + "/run.mcap"));
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include "app/model/source_tree.h"
 #include "app/model/urdf_chain_loader.h"
 #include "app/run/tick_log.h"
+#include "app/run/tick_sinks.h"
 #include "tests/support/allocation_counter.h"
 #include "tests/support/udp_receiver.h"
 
@@ -49,7 +50,7 @@ std::string ConstructionError(const std::string& url, std::vector<std::string> c
 }
 
 std::vector<std::string> FullLogColumns() {
-  return TickLog(LoadUrdfChain(DefaultUrdfPath())).columns();
+  return TelemetrySink::Columns(TickLog(LoadUrdfChain(DefaultUrdfPath())).columns());
 }
 
 TEST(UdpTelemetryTest, SendsNestedObjectsWithTimestampAndNullForNonFinite) {

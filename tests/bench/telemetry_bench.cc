@@ -19,6 +19,7 @@
 #include "app/model/urdf_chain_loader.h"
 #include "app/report/udp_telemetry.h"
 #include "app/run/tick_log.h"
+#include "app/run/tick_sinks.h"
 
 namespace teleop {
 namespace {
@@ -51,7 +52,8 @@ class Sink {
 };
 
 std::vector<std::string> LogColumns() {
-  return app::TickLog(app::LoadUrdfChain(app::DefaultUrdfPath())).columns();
+  return app::TelemetrySink::Columns(
+      app::TickLog(app::LoadUrdfChain(app::DefaultUrdfPath())).columns());
 }
 
 // 64 rows of typical magnitudes, made before timing: full-precision positions, angles and forces

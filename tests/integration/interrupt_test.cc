@@ -57,7 +57,7 @@ void ExpectNoPartialFile(const std::string& dir) {
 }
 
 void ExpectAnInterruptedResult(const std::string& out, double duration_s) {
-  for (const char* file : {"log.csv", "summary.json", "scenario.resolved.yaml"}) {
+  for (const char* file : {"log.csv", "run.mcap", "summary.json", "scenario.resolved.yaml"}) {
     EXPECT_TRUE(fs::exists(out + "/" + file)) << file;
   }
   ExpectNoPartialFile(out);

@@ -261,7 +261,7 @@ TEST(ScenarioRegressionTest, RecordedReplayReadsTheRecordingSampleForSample) {
 
 TEST(ScenarioRegressionTest, OutputsAreCompleteAndTheResolvedScenarioReloads) {
   const RunResult r = RunShipped("free_motion", "free_motion_outputs");
-  for (const char* file : {"log.csv", "summary.json", "scenario.resolved.yaml"}) {
+  for (const char* file : {"log.csv", "run.mcap", "summary.json", "scenario.resolved.yaml"}) {
     EXPECT_TRUE(std::filesystem::exists(r.out_dir + "/" + file)) << file;
     EXPECT_FALSE(std::filesystem::exists(r.out_dir + "/" + file + ".partial")) << file;
   }
@@ -291,7 +291,7 @@ TEST(ScenarioRegressionTest, AFailedRunLeavesTheEarlierResultAsItWas) {
   EXPECT_ANY_THROW(RunScenario(scenario, options));
   EXPECT_EQ(Slurp(dir + "/summary.json"), summary);
   EXPECT_EQ(Slurp(dir + "/log.csv"), log);
-  for (const char* file : {"log.csv", "summary.json", "scenario.resolved.yaml"}) {
+  for (const char* file : {"log.csv", "run.mcap", "summary.json", "scenario.resolved.yaml"}) {
     EXPECT_FALSE(std::filesystem::exists(dir + "/" + file + ".partial")) << file;
   }
 }
