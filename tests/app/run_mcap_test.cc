@@ -231,7 +231,7 @@ TEST(RunMcap, TfComposesToTheChainsForwardKinematics) {
     if (topic == "/ee/pose") ee = id;
   }
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  Eigen::Quaterniond q_ee;
+  Eigen::Quaterniond q_ee = Eigen::Quaterniond::Identity();
   for (const test::McapMessage& msg : m.messages) {
     CdrReader cdr(msg.data);
     if (msg.channel == tf) {
