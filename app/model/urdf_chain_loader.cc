@@ -126,4 +126,14 @@ SerialChain LoadUrdfChain(const std::string& urdf_path, const std::string& base_
   }
 }
 
+std::vector<std::string> UrdfChildLinks(const std::string& urdf_text, const SerialChain& chain) {
+  std::vector<std::string> links;
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_text);
+  for (const RevoluteJoint& j : chain.joints()) {
+    const urdf::JointConstSharedPtr joint = model ? model->getJoint(j.name) : nullptr;
+    links.push_back(joint ? joint->child_link_name : j.name);
+  }
+  return links;
+}
+
 }  // namespace teleop::app

@@ -8,6 +8,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "app/teleop_error.h"
 #include "core/kinematics/serial_chain.h"
@@ -20,6 +21,10 @@ class ModelError : public BadInputError {
  public:
   using BadInputError::BadInputError;
 };
+
+/// The child link of each of `chain`'s joints in the URDF text `urdf_text` (the frames of
+/// run.mcap's /tf); a joint the URDF does not name keeps its own name.
+std::vector<std::string> UrdfChildLinks(const std::string& urdf_text, const SerialChain& chain);
 
 /// Throws ModelError.
 SerialChain LoadUrdfChain(const std::string& urdf_path, const std::string& base_link = "base_link",

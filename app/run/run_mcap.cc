@@ -1,7 +1,5 @@
 #include "app/run/run_mcap.h"
 
-#include <urdf_parser/urdf_parser.h>
-
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -64,16 +62,6 @@ struct RunMcap::Layout {
   double position[kNumArmJoints], velocity[kNumArmJoints], effort_n_m[kNumArmJoints],
       command[kNumArmJoints], last_command[kNumArmJoints];
 };
-
-std::vector<std::string> UrdfChildLinks(const std::string& urdf_text, const SerialChain& chain) {
-  std::vector<std::string> links;
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_text);
-  for (const RevoluteJoint& j : chain.joints()) {
-    const urdf::JointConstSharedPtr joint = model ? model->getJoint(j.name) : nullptr;
-    links.push_back(joint ? joint->child_link_name : j.name);
-  }
-  return links;
-}
 
 RunMcap::RunMcap(const std::string& path, const SerialChain& chain,
                  const std::vector<std::string>& columns, RunMcapConfig config)

@@ -45,15 +45,12 @@ struct RunMcapConfig {
   McapWriterOptions writer;
   /// /robot_description's text (the URDF)
   std::string robot_description;
-  /// the frame of each joint's child link, base to tip (6 names); empty: the joint names
+  /// the frame of each joint's child link, base to tip (6 names; UrdfChildLinks,
+  /// app/model/urdf_chain_loader.h); empty: the joint names
   std::vector<std::string> link_frames;
   std::string device_frame{"haptic_device"};
   std::string ros_distro{"humble"};
 };
-
-/// The child link of each of `chain`'s joints in the URDF `urdf_text` (for RunMcapConfig's
-/// link_frames); a joint the URDF does not name keeps its own name.
-std::vector<std::string> UrdfChildLinks(const std::string& urdf_text, const SerialChain& chain);
 
 class RunMcap {
  public:
