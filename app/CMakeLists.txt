@@ -94,11 +94,13 @@ target_link_libraries(teleop_app
   PUBLIC teleop_core teleop_dynamixel_protocol teleop_build_info mujoco::mujoco yaml-cpp
   PRIVATE ${urdfdom_LIBRARIES} CLI11::CLI11 Threads::Threads teleop_warnings)
 
-# run.mcap's chunk compression (app/report/mcap_writer.h): Debian's libzstd-dev and liblz4-dev
+# run.mcap's chunk compression (app/report/mcap_writer.h): Debian's libzstd-dev and liblz4-dev;
+# its CRC-32 is zlib's (zlib1g-dev)
+find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET GLOBAL libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET GLOBAL liblz4)
-target_link_libraries(teleop_app PRIVATE PkgConfig::ZSTD PkgConfig::LZ4)
+target_link_libraries(teleop_app PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB)
 
 # rendering: OSMesa (software GL) for MuJoCo's off-screen buffer, ffmpeg for the video
 if(TELEOP_WITH_RENDER)

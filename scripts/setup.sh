@@ -32,8 +32,9 @@ packages=(
   # tests/support/slurm_cluster.sh starts munged, slurmctld and slurmd itself (no systemd needed;
   # apt does not start them in containers, where policy-rc.d refuses it)
   slurm-wlm munge
-  # the run's MCAP (app/report/mcap_writer): its chunks are compressed with zstd or lz4
-  libzstd-dev liblz4-dev
+  # the run's MCAP (app/report/mcap_writer): its chunks are compressed with zstd or lz4, its
+  # CRC-32 is zlib's
+  libzstd-dev liblz4-dev zlib1g-dev
   # the run's and the study's report.html inline Chart.js from Debian; the browser tests load
   # the reports in headless Chromium
   libjs-chart.js chromium

@@ -38,8 +38,7 @@
 ///                  byte from summary_start through the Footer's summary_offset_start field
 ///   magic
 ///
-/// CRC-32 is the standard one (reflected polynomial 0xEDB88320, as zlib's crc32): our own tables
-/// (slicing-by-8).
+/// CRC-32 is the standard one (reflected polynomial 0xEDB88320): zlib's crc32.
 ///
 /// Contract
 /// - The file is "<path>.partial" until Commit() renames it (AtomicFile): a writer destroyed

@@ -30,7 +30,7 @@ TEST(Crc32, IsTheStandardCheckValue) {
   const std::string check = "123456789";
   EXPECT_EQ(Crc32Update(0, check.data(), check.size()), 0xCBF43926u);
   EXPECT_EQ(Crc32Update(0, "", 0), 0u);
-  // chained, across the 8-byte slices and the tail
+  // chained, split anywhere
   const std::string text = "The quick brown fox jumps over the lazy dog";
   EXPECT_EQ(Crc32Update(0, text.data(), text.size()), 0x414FA339u);
   for (std::size_t split = 0; split <= text.size(); ++split) {
