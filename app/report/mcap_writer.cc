@@ -330,7 +330,10 @@ void McapWriter::WriteChunk(Block* block) {
     case McapCompression::kNone:
       break;
     case McapCompression::kZstd: {
-      compressed_.resize(ZSTD_compressBound(records.size()));
+      // grown, never shrunk: a resize per chunk would zero-fill the whole buffer again
+      if (compressed_.size() < ZSTD_compressBound(records.size())) {
+        compressed_.resize(ZSTD_compressBound(records.size()));
+      }
       const std::size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_ctx_),
                                               compressed_.data(), compressed_.size(),
                                               records.data(), records.size(), options_.zstd_level);
@@ -348,7 +351,8 @@ void McapWriter::WriteChunk(Block* block) {
       LZ4F_preferences_t preferences;
       std::memset(&preferences, 0, sizeof(preferences));
       preferences.frameInfo.contentSize = records.size();
-      compressed_.resize(LZ4F_compressFrameBound(records.size(), &preferences));
+      const std::size_t bound = LZ4F_compressFrameBound(records.size(), &preferences);
+      if (compressed_.size() < bound) compressed_.resize(bound);
       const std::size_t n = LZ4F_compressFrame(compressed_.data(), compressed_.size(),
                                                records.data(), records.size(), &preferences);
       if (LZ4F_isError(n)) {

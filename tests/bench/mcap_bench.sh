@@ -15,13 +15,15 @@ repetitions=${3:-7}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/mcap_bench.XXXXXX")
 trap 'rm -rf "$dir"' EXIT
 
-# "wall cpu" of one run, in seconds
+# "wall cpu" of one run, in seconds (CPU time to the 10 ms that time(1) reports)
 run() {
   out=$dir/$1
   shift
-  /usr/bin/time -f "%e %U %S" -o "$dir/time" "$teleop" run "$scenario" --no-plots --quiet \
+  start=$(date +%s.%N)
+  /usr/bin/time -f "%U %S" -o "$dir/time" "$teleop" run "$scenario" --no-plots --quiet \
     --out "$out" "$@" >/dev/null 2>&1 || true
-  awk '{printf "%s %.3f\n", $1, $2 + $3}' "$dir/time"
+  end=$(date +%s.%N)
+  awk -v wall="$(echo "$end - $start" | bc)" '{printf "%.4f %.2f\n", wall, $1 + $2}' "$dir/time"
 }
 median() { sort -n | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'; }
 
