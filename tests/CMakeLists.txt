@@ -84,6 +84,7 @@ add_executable(app_tests
   app/filter_command_test.cc
   app/kdl_agreement_test.cc
   app/latest_value_test.cc
+  app/mcap_writer_test.cc
   app/model_agreement_test.cc
   app/mujoco_robot_test.cc
   app/mujoco_world_test.cc
@@ -94,6 +95,8 @@ add_executable(app_tests
   app/html_report_test.cc
   app/series_decimation_test.cc
   app/study_report_test.cc
+  app/ros2_messages_test.cc
+  app/run_mcap_test.cc
   app/scenario_loader_test.cc
   app/resolved_rate_ik_kdl_test.cc
   app/scene_model_test.cc
@@ -123,7 +126,8 @@ add_executable(app_tests
 )
 target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(app_tests PRIVATE teleop_app teleop_test_support teleop_kdl_support
-  teleop_ipopt_support GTest::gtest_main teleop_warnings)
+  teleop_ipopt_support GTest::gtest_main teleop_warnings
+  PkgConfig::ZSTD PkgConfig::LZ4)  # tests/app/mcap_test_reader.h decompresses the chunks
 gtest_discover_tests(app_tests PROPERTIES LABELS unit ENVIRONMENT "${TELEOP_TEST_ENV}"
   DISCOVERY_TIMEOUT 30)
 
@@ -254,3 +258,24 @@ add_subdirectory(bench)
 
 # fuzz: libFuzzer targets built with clang++, each fuzzed briefly by ctest (label fuzz)
 add_subdirectory(fuzz)
+
+# run.mcap read by independent readers: Node.js with Foxglove's @mcap/core, @foxglove/rosmsg and
+# @foxglove/rosmsg2-serialization (tests/js: package.json and its lock file, installed by
+# scripts/setup.sh) validate a run's file and decode every message against its log.csv
+find_program(TELEOP_NODE node)
+if(TELEOP_NODE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/js/node_modules/@mcap/core)
+  foreach(check IN ITEMS "box_press_zstd box_press zstd" "box_press_lz4 box_press lz4"
+                         "seiko_press_zstd seiko_press zstd")
+    separate_arguments(check)
+    list(GET check 0 name)
+    list(GET check 1 scenario)
+    list(GET check 2 compression)
+    add_test(NAME mcap_${name}
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/js/mcap_check.sh $<TARGET_FILE:teleop> ${TELEOP_NODE}
+        ${TELEOP_TEST_TMPDIR}/mcap_${name} ${PROJECT_SOURCE_DIR}/scenarios/${scenario}.yaml
+        ${compression} --set duration_s=1)
+    set_tests_properties(mcap_${name} PROPERTIES LABELS mcap TIMEOUT 120)
+  endforeach()
+else()
+  message(STATUS "node or tests/js/node_modules missing (scripts/setup.sh): no mcap tests")
+endif()

@@ -18,6 +18,8 @@ struct RunCommandOptions {
   bool render{false};           ///< --render
   bool no_plots{false};         ///< --no-plots
   bool no_report{false};        ///< --no-report
+  bool no_mcap{false};          ///< --no-mcap
+  std::string mcap_compression{"zstd"};  ///< --mcap-compression
   std::string telemetry;        ///< --telemetry udp://host:port
   bool telemetry_given{false};  ///< --telemetry appeared (maybe without a value)
   int telemetry_every{10};      ///< --telemetry-every N
