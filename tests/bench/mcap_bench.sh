@@ -23,8 +23,10 @@ run() {
   /usr/bin/time -f "%U %S" -o "$dir/time" "$teleop" run "$scenario" --no-plots --quiet \
     --out "$out" "$@" >/dev/null 2>&1 || true
   end=$(date +%s.%N)
-  awk -v wall="$(echo "$end - $start" | bc)" '{printf "%.4f %.2f\n", wall, $1 + $2}' "$dir/time"
+  awk -v start="$start" -v end="$end" '{printf "%.4f %.2f\n", end - start, $1 + $2}' "$dir/time"
 }
+# 100 (a - b) / b to one decimal; the arithmetic is awk's (Debian's mawk is always there; bc is not)
+percent() { awk -v a="$1" -v b="$2" 'BEGIN {printf "%.1f", 100 * (a - b) / b}'; }
 median() { sort -n | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'; }
 
 : >"$dir/with.times"
@@ -43,10 +45,10 @@ mcap_bytes=$(stat -c %s "$dir/with/run.mcap")
 csv_bytes=$(stat -c %s "$dir/with/log.csv")
 echo "$scenario, median of $repetitions runs (--no-plots):"
 echo "  wall  with run.mcap $with s, --no-mcap $without s:" \
-  "$(echo "scale=1; 100 * ($with - $without) / $without" | bc) %  (bar: 10 %)"
+  "$(percent "$with" "$without") %  (bar: 10 %)"
 echo "  CPU   with run.mcap $with_cpu s, --no-mcap $without_cpu s:" \
-  "$(echo "scale=1; 100 * ($with_cpu - $without_cpu) / $without_cpu" | bc) %"
+  "$(percent "$with_cpu" "$without_cpu") %"
 echo "  load  $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
 echo "  run.mcap         $mcap_bytes bytes"
 echo "  log.csv          $csv_bytes bytes"
-echo "  run.mcap/log.csv $(echo "scale=3; $mcap_bytes / $csv_bytes" | bc)  (bar: 0.5)"
+echo "  run.mcap/log.csv $(awk -v a="$mcap_bytes" -v b="$csv_bytes" 'BEGIN {printf "%.3f", a / b}')  (bar: 0.5)"
