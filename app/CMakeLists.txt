@@ -71,6 +71,7 @@ add_library(teleop_app STATIC
   report/csv_log_writer.cc
   report/json_writer.cc
   report/junit_writer.cc
+  report/markup_escape.cc
   report/mcap_writer.cc
   report/ros2_messages.cc
   report/gnuplot.cc

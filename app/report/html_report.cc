@@ -17,6 +17,7 @@
 
 #include "app/build_info.h"
 #include "app/report/atomic_file.h"
+#include "app/report/markup_escape.h"
 #include "app/report/report_assets.h"
 #include "app/report/series_decimation.h"
 #include "core/types.h"
@@ -489,11 +490,11 @@ void FigureTables(const YAML::Node& object, std::string* html) {
   for (const auto& entry : object) {
     const std::string key = entry.first.Scalar();
     if (IsMetadata(key) || !entry.second.IsScalar()) continue;
-    run_rows += "<tr><td>" + HtmlEscape(key) + "</td><td class=\"num\">" +
-                HtmlEscape(FormatFigure(NumberOf(entry.second))) + "</td></tr>\n";
+    run_rows += "<tr><td>" + EscapeMarkup(key) + "</td><td class=\"num\">" +
+                EscapeMarkup(FormatFigure(NumberOf(entry.second))) + "</td></tr>\n";
   }
   const auto table = [html](const std::string& title, const std::string& rows) {
-    *html += "<table class=\"figures\"><caption>" + HtmlEscape(title) + "</caption>\n<tbody>\n" +
+    *html += "<table class=\"figures\"><caption>" + EscapeMarkup(title) + "</caption>\n<tbody>\n" +
              rows + "</tbody></table>\n";
   };
   if (!run_rows.empty()) table("run", run_rows);
@@ -502,8 +503,8 @@ void FigureTables(const YAML::Node& object, std::string* html) {
     if (IsMetadata(key) || !entry.second.IsMap()) continue;
     std::string rows;
     for (const auto& figure : entry.second) {
-      rows += "<tr><td>" + HtmlEscape(figure.first.Scalar()) + "</td><td class=\"num\">" +
-              HtmlEscape(FormatFigure(NumberOf(figure.second))) + "</td></tr>\n";
+      rows += "<tr><td>" + EscapeMarkup(figure.first.Scalar()) + "</td><td class=\"num\">" +
+              EscapeMarkup(FormatFigure(NumberOf(figure.second))) + "</td></tr>\n";
     }
     table(key, rows);
   }
@@ -526,11 +527,11 @@ std::string ExpectationsHtml(const YAML::Node& summary) {
       const bool ok = e["ok"] && e["ok"].as<bool>(false);
       failed += !ok;
       rows += std::string("<tr class=\"") + (ok ? "ok" : "fail") + "\"><td>" +
-              (ok ? "ok" : "FAIL") + "</td><td>" + HtmlEscape(ScalarText(e["name"])) +
-              "</td><td class=\"num\">" + HtmlEscape(FormatFigure(NumberOf(e["value"]))) +
-              "</td><td class=\"num\">" + HtmlEscape(BoundText(e["min"])) +
-              "</td><td class=\"num\">" + HtmlEscape(BoundText(e["max"])) + "</td><td>" +
-              HtmlEscape(ScalarText(e["reason"])) + "</td></tr>\n";
+              (ok ? "ok" : "FAIL") + "</td><td>" + EscapeMarkup(ScalarText(e["name"])) +
+              "</td><td class=\"num\">" + EscapeMarkup(FormatFigure(NumberOf(e["value"]))) +
+              "</td><td class=\"num\">" + EscapeMarkup(BoundText(e["min"])) +
+              "</td><td class=\"num\">" + EscapeMarkup(BoundText(e["max"])) + "</td><td>" +
+              EscapeMarkup(ScalarText(e["reason"])) + "</td></tr>\n";
     }
   }
   html += "<section id=\"expectations\"><h2>Expectations</h2>\n";
@@ -550,7 +551,7 @@ std::string ExpectationsHtml(const YAML::Node& summary) {
   const YAML::Node warnings = summary["warnings"];
   if (warnings && warnings.IsSequence() && warnings.size() > 0) {
     html += "<section id=\"warnings\"><h2>Warnings</h2><ul>\n";
-    for (const YAML::Node& w : warnings) html += "<li>" + HtmlEscape(ScalarText(w)) + "</li>\n";
+    for (const YAML::Node& w : warnings) html += "<li>" + EscapeMarkup(ScalarText(w)) + "</li>\n";
     html += "</ul></section>\n";
   }
   return html;
@@ -565,7 +566,7 @@ std::string FiguresHtml(const YAML::Node& summary) {
   if (variants && variants.IsMap()) {
     for (const auto& variant : variants) {
       html +=
-          "<h3>Variant " + HtmlEscape(variant.first.Scalar()) + "</h3>\n<div class=\"tables\">\n";
+          "<h3>Variant " + EscapeMarkup(variant.first.Scalar()) + "</h3>\n<div class=\"tables\">\n";
       FigureTables(variant.second, &html);
       html += "</div>\n";
     }
@@ -578,37 +579,10 @@ std::string FiguresHtml(const YAML::Node& summary) {
 
 const char* ReportFileName() { return "report.html"; }
 
-std::string HtmlEscape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string HtmlPageStart(const std::string& title) {
   std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  html += "<title>" + HtmlEscape(title) + "</title>\n<style>\n";
+  html += "<title>" + EscapeMarkup(title) + "</title>\n<style>\n";
   html += ReportCss();
   html += "</style>\n</head>\n<body>\n";
   return html;
@@ -663,10 +637,10 @@ std::string RunReportHtml(const RunReportSpec& spec) {
       "<script>window.teleopReport={charts:0,rendered:0,errors:[]};"
       "window.addEventListener('error',function(e){window.teleopReport.errors.push(String(e."
       "message||e));});</script>\n";
-  html += "<header><h1>" + HtmlEscape(name) + "</h1>\n<p class=\"meta\">teleop " +
-          HtmlEscape(BuildVersion()) + " (commit <code>" + HtmlEscape(BuildCommit()) +
-          "</code>) · report written " + HtmlEscape(spec.date.empty() ? UtcNow() : spec.date) +
-          " · duration_s " + HtmlEscape(ScalarText(summary["duration_s"])) +
+  html += "<header><h1>" + EscapeMarkup(name) + "</h1>\n<p class=\"meta\">teleop " +
+          EscapeMarkup(BuildVersion()) + " (commit <code>" + EscapeMarkup(BuildCommit()) +
+          "</code>) · report written " + EscapeMarkup(spec.date.empty() ? UtcNow() : spec.date) +
+          " · duration_s " + EscapeMarkup(ScalarText(summary["duration_s"])) +
           (interrupted ? " · <strong class=\"fail\">interrupted</strong>" : "") + "</p>\n";
   html += "<nav><a href=\"#expectations\">expectations</a> <a href=\"#plots\">plots</a>";
   if (video) html += " <a href=\"#video\">video</a>";
@@ -688,7 +662,7 @@ std::string RunReportHtml(const RunReportSpec& spec) {
                   "%zu log rows, t %.6g–%.6g s. Wheel or shift-drag: zoom the time axis of every "
                   "chart; drag: pan; double-click: reset.",
                   log->rows, log->t_first, log->t_last);
-    html += "<p class=\"help\">" + HtmlEscape(rows_text) +
+    html += "<p class=\"help\">" + EscapeMarkup(rows_text) +
             " <button type=\"button\" id=\"reset-zoom\">reset zoom</button></p>\n";
     html += "<div id=\"charts\"></div>\n</section>\n";
   }
@@ -701,7 +675,7 @@ std::string RunReportHtml(const RunReportSpec& spec) {
   html +=
       "<section id=\"scenario\"><h2>Resolved scenario</h2>\n<details><summary>"
       "scenario.resolved.yaml</summary>\n<pre>" +
-      HtmlEscape(resolved) + "</pre></details>\n</section>\n</main>\n";
+      EscapeMarkup(resolved) + "</pre></details>\n</section>\n</main>\n";
   if (log && log->rows > 0) {
     html += "<script>\n";
     html += ChartJs();

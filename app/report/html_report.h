@@ -58,8 +58,6 @@ void WriteRunReport(const RunReportSpec& spec);
 
 // The pieces every report page shares (the study report's too).
 
-/// `text` with & < > " ' escaped for HTML text and attribute values.
-std::string HtmlEscape(const std::string& text);
 /// The page up to and including <body>: doctype, charset, `title`, the inlined style.
 std::string HtmlPageStart(const std::string& title);
 /// `text` as a JSON string (quoted) that is safe inside a <script> block: '<' is written \u003c.

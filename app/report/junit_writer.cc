@@ -5,6 +5,7 @@
 #include <ctime>
 
 #include "app/report/atomic_file.h"
+#include "app/report/markup_escape.h"
 
 namespace teleop::app {
 namespace {
@@ -18,8 +19,8 @@ std::string Seconds(double s) {
 void AppendProblem(const char* element, const JUnitProblem& problem, std::string* out) {
   *out += "      <";
   *out += element;
-  *out += " message=\"" + XmlEscape(problem.message) + "\" type=\"" + XmlEscape(problem.type) +
-          "\">" + XmlEscape(problem.text) + "</" + element + ">\n";
+  *out += " message=\"" + EscapeMarkup(problem.message) + "\" type=\"" +
+          EscapeMarkup(problem.type) + "\">" + EscapeMarkup(problem.text) + "</" + element + ">\n";
 }
 
 }  // namespace
@@ -40,35 +41,6 @@ double JUnitTestSuite::time_s() const {
   double s = 0.0;
   for (const JUnitTestCase& c : cases) s += c.time_s;
   return s;
-}
-
-std::string XmlEscape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        // XML 1.0 Char: #x9 | #xA | #xD | [#x20-...]; bytes >= 0x80 are UTF-8 and pass
-        out += (u < 0x20 && c != '\t' && c != '\n' && c != '\r') ? '?' : c;
-    }
-  }
-  return out;
 }
 
 std::string UtcTimestamp() {
@@ -92,18 +64,18 @@ std::string JUnitXml(const std::string& name, const std::vector<JUnitTestSuite>&
     time_s += suite.time_s();
   }
   std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out += "<testsuites name=\"" + XmlEscape(name) + "\" tests=\"" + std::to_string(tests) +
+  out += "<testsuites name=\"" + EscapeMarkup(name) + "\" tests=\"" + std::to_string(tests) +
          "\" failures=\"" + std::to_string(failures) + "\" errors=\"" + std::to_string(errors) +
          "\" time=\"" + Seconds(time_s) + "\">\n";
   for (const JUnitTestSuite& suite : suites) {
-    out += "  <testsuite name=\"" + XmlEscape(suite.name) + "\" tests=\"" +
+    out += "  <testsuite name=\"" + EscapeMarkup(suite.name) + "\" tests=\"" +
            std::to_string(suite.cases.size()) + "\" failures=\"" +
            std::to_string(suite.failures()) + "\" errors=\"" + std::to_string(suite.errors()) +
            "\" skipped=\"0\" time=\"" + Seconds(suite.time_s()) + "\" timestamp=\"" +
-           XmlEscape(suite.timestamp) + "\">\n";
+           EscapeMarkup(suite.timestamp) + "\">\n";
     for (const JUnitTestCase& c : suite.cases) {
-      out += "    <testcase name=\"" + XmlEscape(c.name) + "\" classname=\"" +
-             XmlEscape(c.classname) + "\" time=\"" + Seconds(c.time_s) + "\"";
+      out += "    <testcase name=\"" + EscapeMarkup(c.name) + "\" classname=\"" +
+             EscapeMarkup(c.classname) + "\" time=\"" + Seconds(c.time_s) + "\"";
       if (c.failures.empty() && !c.error) {
         out += "/>\n";
         continue;

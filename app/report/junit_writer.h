@@ -49,9 +49,6 @@ struct JUnitTestSuite {
   double time_s() const;  ///< the sum of the cases' times
 };
 
-/// `text` escaped for an XML attribute value or element content.
-std::string XmlEscape(const std::string& text);
-
 /// The current UTC time as "YYYY-MM-DDTHH:MM:SS".
 std::string UtcTimestamp();
 

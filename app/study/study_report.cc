@@ -8,6 +8,7 @@
 #include "app/build_info.h"
 #include "app/report/atomic_file.h"
 #include "app/report/html_report.h"
+#include "app/report/markup_escape.h"
 #include "app/report/report_assets.h"
 
 namespace teleop::app {
@@ -63,7 +64,7 @@ int StatusRank(RunStatus status) {
 }
 
 std::string Cell(const std::string& text, const std::string& cls = "") {
-  return "<td" + (cls.empty() ? "" : " class=\"" + cls + "\"") + ">" + HtmlEscape(text) + "</td>";
+  return "<td" + (cls.empty() ? "" : " class=\"" + cls + "\"") + ">" + EscapeMarkup(text) + "</td>";
 }
 
 // The table: the first kFirstRows rows as HTML (what a browser without script shows), and every
@@ -83,7 +84,7 @@ std::string TableHtml(const ResultsTable& table, const std::string& root) {
       "<div class=\"results-wrap\"><table class=\"results\" id=\"results\"><thead><tr>";
   std::string json = "{\"columns\":[";
   for (std::size_t c = 0; c < columns.size(); ++c) {
-    html += "<th>" + HtmlEscape(columns[c]) + "</th>";
+    html += "<th>" + EscapeMarkup(columns[c]) + "</th>";
     json += (c ? "," : "") + JsonStringInHtml(columns[c]);
   }
   html += "</tr></thead>\n<tbody>\n";
@@ -114,7 +115,7 @@ std::string TableHtml(const ResultsTable& table, const std::string& root) {
     html += "<tr class=\"run-" + cells[status_column] + "\">";
     for (std::size_t c = 0; c < cells.size(); ++c) {
       if (c == 0 && linked) {
-        html += "<td><a href=\"" + HtmlEscape(link) + "\">" + HtmlEscape(run.id) + "</a></td>";
+        html += "<td><a href=\"" + EscapeMarkup(link) + "\">" + EscapeMarkup(run.id) + "</a></td>";
       } else {
         const bool number = c == 2 || c > status_column + 1;
         html += Cell(cells[c], number ? "num" : "");
@@ -143,8 +144,8 @@ std::string PlotsHtml(const std::string& root) {
   std::string html = "<div class=\"plots\">\n";
   for (const fs::path& png : pngs) {
     const std::string name = png.filename().string();
-    html += "<figure><img alt=\"" + HtmlEscape(name) + "\" src=\"data:image/png;base64," +
-            Base64(ReadText(png.string())) + "\"><figcaption>plots/" + HtmlEscape(name) +
+    html += "<figure><img alt=\"" + EscapeMarkup(name) + "\" src=\"data:image/png;base64," +
+            Base64(ReadText(png.string())) + "\"><figcaption>plots/" + EscapeMarkup(name) +
             "</figcaption></figure>\n";
   }
   return html + "</div>\n";
@@ -165,9 +166,9 @@ std::string StudyReportHtml(const Study& study, const ResultsTable& table, const
       "<script>window.teleopReport={charts:0,rendered:0,errors:[]};"
       "window.addEventListener('error',function(e){window.teleopReport.errors.push(String(e."
       "message||e));});</script>\n";
-  html += "<header><h1>Study " + HtmlEscape(study.name) + "</h1>\n<p class=\"meta\">teleop " +
-          HtmlEscape(BuildVersion()) + " (commit <code>" + HtmlEscape(BuildCommit()) +
-          "</code>) · report written " + HtmlEscape(date.empty() ? UtcNow() : date) + "</p>\n";
+  html += "<header><h1>Study " + EscapeMarkup(study.name) + "</h1>\n<p class=\"meta\">teleop " +
+          EscapeMarkup(BuildVersion()) + " (commit <code>" + EscapeMarkup(BuildCommit()) +
+          "</code>) · report written " + EscapeMarkup(date.empty() ? UtcNow() : date) + "</p>\n";
   html +=
       "<nav><a href=\"#results-section\">results</a> <a href=\"#plots\">plots</a> "
       "<a href=\"#study\">study</a> <a href=\"results.csv\">results.csv</a></nav></header>\n";
@@ -183,18 +184,18 @@ std::string StudyReportHtml(const Study& study, const ResultsTable& table, const
   html += "<section id=\"plots\"><h2>Plots</h2>\n" + PlotsHtml(root) + "</section>\n";
   html += "<section id=\"study\"><h2>Study</h2>\n";
   if (!study.source_path.empty()) {
-    html += "<details open><summary>" + HtmlEscape(study.source_path) + "</summary>\n<pre>" +
-            HtmlEscape(ReadText(study.source_path)) + "</pre></details>\n";
+    html += "<details open><summary>" + EscapeMarkup(study.source_path) + "</summary>\n<pre>" +
+            EscapeMarkup(ReadText(study.source_path)) + "</pre></details>\n";
   } else {
     html += "<p>A suite of scenario files, each run as it is:</p>\n<ul>\n";
     for (const std::string& s : study.scenarios)
-      html += "<li><code>" + HtmlEscape(s) + "</code></li>\n";
+      html += "<li><code>" + EscapeMarkup(s) + "</code></li>\n";
     html += "</ul>\n";
   }
   std::string options;
   for (const StudyValue& v : study.set) options += " --set " + v.text;
   if (!options.empty()) {
-    html += "<p>Set in every run (the study's set: and --set): <code>" + HtmlEscape(options) +
+    html += "<p>Set in every run (the study's set: and --set): <code>" + EscapeMarkup(options) +
             "</code></p>\n";
   }
   html += "</section>\n</main>\n<script>\n";
