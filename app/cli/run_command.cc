@@ -80,7 +80,8 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
   CLI::App* run = root->add_subcommand(
       "run",
       "Run scenarios headless, one after the other, each into renders/<name>/ (log.csv, "
-      "summary.json, scenario.resolved.yaml, plots); the exit code is the worst run's");
+      "run.mcap, summary.json, scenario.resolved.yaml, plots, report.html); the exit code is the "
+      "worst run's");
   AddScenarioOptions(run, options);
   run->add_option("--out", options->out_dir,
                   "output directory (default renders/<name>); with several scenarios each goes "
@@ -95,8 +96,16 @@ CLI::App* AddRunCommand(CLI::App* root, RunCommandOptions* options) {
   run->add_flag("--no-plots", options->no_plots, "skip plots/*.png");
   run->add_flag("--no-report", options->no_report, "skip report.html");
   run->add_flag("--no-mcap", options->no_mcap, "skip run.mcap (the log as ROS 2 topics)");
-  run->add_option("--mcap-compression", options->mcap_compression,
-                  "run.mcap's chunk compression: zstd (default), lz4 or none")
+  run->add_option_function<std::string>(
+         "--mcap-compression",
+         [options](const std::string& name) {
+           for (const McapCompression c :
+                {McapCompression::kZstd, McapCompression::kLz4, McapCompression::kNone}) {
+             const std::string text = c == McapCompression::kNone ? "none" : McapCompressionName(c);
+             if (name == text) options->mcap_compression = c;
+           }
+         },
+         "run.mcap's chunk compression: zstd (default), lz4 or none")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
   run->callback([options, run] { options->telemetry_given = run->count("--telemetry") > 0; });
   run->add_option("--telemetry", options->telemetry,
@@ -175,9 +184,7 @@ int RunOne(const Scenario& scenario, const std::string& out_dir, const RunComman
   run.plots = !options.no_plots;
   run.report = !options.no_report;
   run.mcap = !options.no_mcap;
-  run.mcap_compression = options.mcap_compression == "lz4"    ? McapCompression::kLz4
-                         : options.mcap_compression == "none" ? McapCompression::kNone
-                                                              : McapCompression::kZstd;
+  run.mcap_compression = options.mcap_compression;
   run.telemetry_url = options.telemetry;
   if (options.telemetry_given && run.telemetry_url.empty())
     run.telemetry_url = kDefaultTelemetryUrl;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "app/report/mcap_writer.h"
+
 namespace teleop::app {
 
 struct RunCommandOptions {
@@ -19,7 +21,7 @@ struct RunCommandOptions {
   bool no_plots{false};         ///< --no-plots
   bool no_report{false};        ///< --no-report
   bool no_mcap{false};          ///< --no-mcap
-  std::string mcap_compression{"zstd"};  ///< --mcap-compression
+  McapCompression mcap_compression{McapCompression::kZstd};  ///< --mcap-compression
   std::string telemetry;        ///< --telemetry udp://host:port
   bool telemetry_given{false};  ///< --telemetry appeared (maybe without a value)
   int telemetry_every{10};      ///< --telemetry-every N
