@@ -415,7 +415,6 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   DeviceSink device(&session);
   std::unique_ptr<TelemetrySink> telemetry_sink;
   std::unique_ptr<LogSink> log_sink;
-  std::unique_ptr<McapSink> mcap_sink;
   std::unique_ptr<TraceSink> trace_sink;
   std::unique_ptr<ProgressSink> progress;
   std::unique_ptr<ViewerSink> viewer;
@@ -439,12 +438,9 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     sinks.push_back(telemetry_sink.get());
   }
   if (log) {
-    log_sink = std::make_unique<LogSink>(tick_log, log.get(), scenario.rates.log_every);
+    log_sink =
+        std::make_unique<LogSink>(tick_log, log.get(), mcap.get(), scenario.rates.log_every);
     sinks.push_back(log_sink.get());
-  }
-  if (mcap) {
-    mcap_sink = std::make_unique<McapSink>(tick_log, mcap.get(), scenario.rates.log_every);
-    sinks.push_back(mcap_sink.get());
   }
   if (trace) {
     trace_sink = std::make_unique<TraceSink>(trace.get());

@@ -133,22 +133,18 @@ void SeikoSink::Finish(RunReport* report) { Append(metrics_.Finish(), report); }
 
 // ---- log, telemetry, trace -----------------------------------------------------------------
 
-LogSink::LogSink(const TickLog& tick_log, CsvLogWriter* log, int log_every)
-    : tick_log_(tick_log), log_(log), log_every_(log_every), row_(tick_log.columns().size()) {}
+LogSink::LogSink(const TickLog& tick_log, CsvLogWriter* log, RunMcap* mcap, int log_every)
+    : tick_log_(tick_log),
+      log_(log),
+      mcap_(mcap),
+      log_every_(log_every),
+      row_(tick_log.columns().size()) {}
 
 void LogSink::OnTick(const TickView& tick) {
   if (tick.index % log_every_ != 0) return;
   tick_log_.Fill(*tick.sample, *tick.robot, *tick.out, row_.data());
   log_->WriteRow(row_.data(), row_.size());
-}
-
-McapSink::McapSink(const TickLog& tick_log, RunMcap* mcap, int log_every)
-    : tick_log_(tick_log), mcap_(mcap), log_every_(log_every), row_(tick_log.columns().size()) {}
-
-void McapSink::OnTick(const TickView& tick) {
-  if (tick.index % log_every_ != 0) return;
-  tick_log_.Fill(*tick.sample, *tick.robot, *tick.out, row_.data());
-  mcap_->WriteRow(row_.data(), row_.size());
+  if (mcap_ != nullptr) mcap_->WriteRow(row_.data(), row_.size());
 }
 
 namespace {

@@ -7,8 +7,8 @@
 ///   InteractionSink  InteractionMetrics (haptics.*, contact.force_oscillation_n and feedback's
 ///                    stiffness, transparency, saturation and lag): in every run
 ///   SeikoSink        SeikoMetrics (seiko.*)
-///   LogSink          log.csv, one row every log_every ticks (TickLog's columns); no figures
-///   McapSink         run.mcap, the same rows as ROS 2 topics (app/run/run_mcap.h); no figures
+///   LogSink          log.csv, one row every log_every ticks (TickLog's columns), and the same
+///                    rows as ROS 2 topics in run.mcap (app/run/run_mcap.h); no figures
 ///   TelemetrySink    the log row as a UDP datagram (telemetry.sent, telemetry.dropped)
 ///   TraceSink        the stylus samples as a recorded trace; no figures
 ///   VideoSink        video.mp4 (render.frames, render.fps); encoded by Complete()
@@ -101,25 +101,14 @@ class SeikoSink final : public TickSink {
 
 class LogSink final : public TickSink {
  public:
-  /// `log` must outlive the sink; its columns are `tick_log`'s.
-  LogSink(const TickLog& tick_log, CsvLogWriter* log, int log_every);
+  /// Each logged row is filled once and goes to `log` and, if not null, to `mcap`; both must
+  /// outlive the sink and have `tick_log`'s columns.
+  LogSink(const TickLog& tick_log, CsvLogWriter* log, RunMcap* mcap, int log_every);
   void OnTick(const TickView& tick) override;
 
  private:
   const TickLog& tick_log_;
   CsvLogWriter* log_;
-  int log_every_;
-  std::vector<double> row_;
-};
-
-class McapSink final : public TickSink {
- public:
-  /// `mcap` must outlive the sink; its columns are `tick_log`'s.
-  McapSink(const TickLog& tick_log, RunMcap* mcap, int log_every);
-  void OnTick(const TickView& tick) override;
-
- private:
-  const TickLog& tick_log_;
   RunMcap* mcap_;
   int log_every_;
   std::vector<double> row_;
