@@ -42,7 +42,7 @@ bool Exists(const std::string& path) {
 
 // a number for the page's JSON: compact (6 significant digits are below a pixel of any chart),
 // null for NaN and infinities, which JSON lacks
-void AppendNumber(double value, std::string* out) {
+void AppendChartNumber(double value, std::string* out) {
   if (!std::isfinite(value)) {
     *out += "null";
     return;
@@ -424,7 +424,7 @@ std::string ChartData(const LogData& log, const PlotSpec& spec) {
     out += "],\"v\":[";
     for (std::size_t k = 0; k < s.points.size(); ++k) {
       if (k > 0) out += ',';
-      AppendNumber(s.points[k].value, &out);
+      AppendChartNumber(s.points[k].value, &out);
     }
     out += "]}";
   }
@@ -450,7 +450,7 @@ std::string ChartData(const LogData& log, const PlotSpec& spec) {
       AppendJsonString(line.color, &out);
       if (line.key.empty()) {
         out += ",\"value\":";
-        AppendNumber(line.value, &out);
+        AppendChartNumber(line.value, &out);
       } else {
         out += ",\"series\":";
         AppendJsonString(line.key, &out);
