@@ -155,6 +155,7 @@ add_executable(integration_tests
   integration/run_report_test.cc
   integration/sweep_test.cc
   integration/scenario_regression_test.cc
+  integration/random_scenarios_test.cc
 )
 target_link_libraries(integration_tests PRIVATE teleop_app teleop_test_support GTest::gtest_main
   teleop_warnings)
