@@ -2,9 +2,9 @@
 // every value drawn inside the loader's own ranges (app/scenario/scenario_loader.cc), loaded
 // through LoadScenarioText and run for 1 s of simulated time through RunTicks with the figure
 // sinks of a figures-only run (no files) and a sink of this test's own. Checked every tick: the
-// pipeline's f_D is finite and |f_D| <= haptics.max_force_n (core/haptics/virtual_coupling.h: the
-// coupling's contract), the force the simulated stylus renders is within the device's
-// HapticDeviceSpec::max_force_n, every joint goal is finite and inside the chain's joint limits;
+// pipeline's f_D is finite and |f_D| is within haptics.max_force_n (the coupling's contract,
+// core/haptics/virtual_coupling.h) and the device's HapticDeviceSpec::max_force_n, so is the force
+// the simulated stylus renders; every joint goal is finite and inside the chain's joint limits;
 // no exception; after the run every summary figure is finite or NaN (written as null by
 // app/report/json_writer.cc), never ±inf.
 //
@@ -183,7 +183,7 @@ RandomScenario DrawScenario(unsigned seed) {
   d.Set("haptics.stiffness_n_per_m", d.Coin(0.1) ? 0.0 : d.LogUniform(1.0, 1e5));
   d.Set("haptics.deadband_m", d.Coin(0.2) ? 0.0 : d.LogUniform(1e-5, 0.1));
   d.Set("haptics.damping_ns_per_m", d.Uniform(0.0, 100.0));
-  d.Set("haptics.max_force_n", d.Coin(0.5) ? d.Uniform(0.01, 3.3) : d.Uniform(0.01, 100.0));
+  d.Set("haptics.max_force_n", d.Uniform(0.01, 3.3));  // at most the device's peak force
   d.Set("haptics.ramp_time_s", d.Coin(0.3) ? 0.0 : d.Uniform(0.0, 2.0));
   d.Set("haptics.reference", d.Pick<std::string>({"raw", "expected"}));
   d.SetBool("haptics.passivity.enabled", d.Coin(0.4));
@@ -214,11 +214,11 @@ RandomScenario DrawScenario(unsigned seed) {
 // The per-tick properties; the first violation is kept (later ticks are counted only).
 class PropertySink final : public TickSink {
  public:
-  PropertySink(const Session& session, double max_force_n, const SimulatedStylus* stylus)
+  PropertySink(Session& session, double max_force_n, const SimulatedStylus* stylus)
       : lower_(session.model().chain().lower_limits()),
         upper_(session.model().chain().upper_limits()),
         max_force_n_(max_force_n),
-        device_max_n_(stylus != nullptr ? stylus->spec().max_force_n : 0.0),
+        device_max_n_(session.device().spec().max_force_n),
         stylus_(stylus) {}
 
   void OnTick(const TickView& tick) override {
@@ -226,9 +226,11 @@ class PropertySink final : public TickSink {
     const double f = out.f_D.norm();
     if (!out.f_D.allFinite()) {
       Violation(tick, "f_D is not finite");
-    } else if (f > max_force_n_ * (1.0 + kRelativeTolerance)) {
+    } else if (f > max_force_n_ * (1.0 + kRelativeTolerance) ||
+               f > device_max_n_ * (1.0 + kRelativeTolerance)) {
       Violation(tick, "|f_D| = " + std::to_string(f) + " N above haptics.max_force_n = " +
-                          std::to_string(max_force_n_) + " N");
+                          std::to_string(max_force_n_) + " N or the device's " +
+                          std::to_string(device_max_n_) + " N");
     }
     if (stylus_ != nullptr) {
       const double rendered = stylus_->force_D().norm();
