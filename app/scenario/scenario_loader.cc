@@ -12,6 +12,7 @@
 #include "app/hardware/serial_port.h"
 #include "app/model/source_tree.h"
 #include "app/run/figure_catalog.h"
+#include "core/haptics/haptic_device_spec.h"
 
 namespace teleop::app {
 namespace {
@@ -408,6 +409,16 @@ void CheckScenario(Scenario* s) {
   s->haptics.coupling.R_BD = s->mapping.params.R_BD;
   s->haptics.coupling.force_scale = s->mapping.params.force_scale;
   Check(*s, "haptics", s->haptics.coupling.Validate());
+  // the simulated stylus, the mouse and a UDP peer render at most HapticDeviceSpec's force and
+  // clamp the rest (app/sources/simulated_stylus.cc), so a higher cap would log and report forces
+  // no device renders (core/haptics/virtual_coupling.h: keep max_force_n at or below it); the
+  // Touch reports its own limit when it opens (app/hardware/touch_device.cc) and clamps to it
+  const double device_max_n = HapticDeviceSpec{}.max_force_n;
+  if (s->master.source != MasterSource::kTouch && s->haptics.coupling.max_force_n > device_max_n) {
+    Fail(*s, "haptics.max_force_n",
+         "expected at most the device's peak force, " + FormatNumber(device_max_n) + " N, got " +
+             FormatNumber(s->haptics.coupling.max_force_n));
+  }
   s->haptics.passivity.max_force_n = s->haptics.coupling.max_force_n;
   Check(*s, "haptics.passivity", s->haptics.passivity.Validate());
   if (s->render.width % 2 != 0 || s->render.height % 2 != 0) {

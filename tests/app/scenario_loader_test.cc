@@ -116,6 +116,11 @@ TEST(ScenarioLoaderTest, BadInputNamesFileLineColumnAndKey) {
             "bad.yaml:3:3: haptics.stifness_n_per_m: unknown");
   EXPECT_EQ(ErrorOf("haptics: {max_force_n: lots}\n"),
             "bad.yaml:1:24: haptics.max_force_n: expected a number in (0, 100], got 'lots'");
+  // above the device's peak force: the log would show forces the stylus never renders (found by
+  // tests/integration/random_scenarios_test.cc)
+  EXPECT_EQ(ErrorOf("haptics: {max_force_n: 5}\n"),
+            "bad.yaml:1:24: haptics.max_force_n: expected at most the device's peak force, 3.3 N, "
+            "got 5");
   EXPECT_EQ(ErrorOf("master: {source: keyboard}\n"),
             "bad.yaml:1:18: master.source: expected one of synthetic, recorded, touch, udp, mouse, "
             "got 'keyboard'");
