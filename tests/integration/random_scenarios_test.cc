@@ -48,7 +48,9 @@ class Draw {
  public:
   explicit Draw(unsigned seed) : rng_(seed) {}
 
-  double Uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+  double Uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng_);
+  }
   // log-uniform in [lo, hi], lo > 0: spreads stiffnesses and weights over their decades
   double LogUniform(double lo, double hi) { return std::exp(Uniform(std::log(lo), std::log(hi))); }
   int Integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
@@ -228,17 +230,17 @@ class PropertySink final : public TickSink {
       Violation(tick, "f_D is not finite");
     } else if (f > max_force_n_ * (1.0 + kRelativeTolerance) ||
                f > device_max_n_ * (1.0 + kRelativeTolerance)) {
-      Violation(tick, "|f_D| = " + std::to_string(f) + " N above haptics.max_force_n = " +
-                          std::to_string(max_force_n_) + " N or the device's " +
-                          std::to_string(device_max_n_) + " N");
+      Violation(tick, "|f_D| = " + std::to_string(f) +
+                          " N above haptics.max_force_n = " + std::to_string(max_force_n_) +
+                          " N or the device's " + std::to_string(device_max_n_) + " N");
     }
     if (stylus_ != nullptr) {
       const double rendered = stylus_->force_D().norm();
       if (!stylus_->force_D().allFinite() ||
           rendered > device_max_n_ * (1.0 + kRelativeTolerance)) {
         Violation(tick, "rendered |f_D| = " + std::to_string(rendered) +
-                            " N above the device's max_force_n = " +
-                            std::to_string(device_max_n_) + " N");
+                            " N above the device's max_force_n = " + std::to_string(device_max_n_) +
+                            " N");
       }
     }
     const JointVector& q = out.command.q_goal;
@@ -342,10 +344,9 @@ TEST_P(RandomScenariosTest, PropertiesHoldOnEveryTick) {
     const std::string failure = CheckSeed(static_cast<unsigned>(seed), texts, &yaml);
     ++checked;
     if (failure.empty()) continue;
-    const std::string file =
-        yaml.empty() ? ""
-                     : teleop::testing::WriteTempFile("seed_" + std::to_string(seed) + ".yaml",
-                                                      yaml);
+    const std::string file = yaml.empty() ? ""
+                                          : teleop::testing::WriteTempFile(
+                                                "seed_" + std::to_string(seed) + ".yaml", yaml);
     ADD_FAILURE() << "seed " << seed << ": " << failure
                   << (file.empty() ? "" : "\n  the scenario: " + file + "\n") << yaml;
   }
