@@ -84,16 +84,31 @@ class Draw {
   std::vector<std::string> sets_;
 };
 
+// A shipped scenario the draws start from.
+struct Base {
+  std::string name, path, text;
+  JointVector q_initial;
+};
+
+std::vector<Base> LoadBases() {
+  std::vector<Base> bases;
+  for (const char* name : {"box_press", "free_motion", "seiko_press"}) {
+    const std::string path = SourceTreeRoot() + "/scenarios/" + name + ".yaml";
+    bases.push_back({name, path, ReadScenarioFile(path), LoadScenario(path).robot.q_initial});
+  }
+  return bases;
+}
+
 // The shipped scenario and the overrides of `seed`.
 struct RandomScenario {
-  std::string base;
+  const Base* base;
   std::vector<std::string> sets;
 };
 
-RandomScenario DrawScenario(unsigned seed) {
+RandomScenario DrawScenario(unsigned seed, const std::vector<Base>& bases) {
   Draw d(seed);
   RandomScenario r;
-  r.base = d.Pick<std::string>({"box_press", "free_motion", "seiko_press"});
+  r.base = &bases[static_cast<std::size_t>(d.Integer(0, static_cast<int>(bases.size()) - 1))];
   d.Set("duration_s", 1.0);
   d.Set("seed", std::to_string(d.Integer(0, 1 << 30)));
   d.Set("name", "random_" + std::to_string(seed));
@@ -104,6 +119,11 @@ RandomScenario DrawScenario(unsigned seed) {
   d.Set("rates.physics_dt_s", 1.0 / (haptic_hz * d.Integer(1, 2)));
   d.Set("rates.command_hz", d.Uniform(1.0, std::min(haptic_hz, 200.0)));
   d.Set("robot.settle_s", d.Uniform(0.0, 0.2));
+  // the start pose: the scenario's, each joint moved by up to 0.25 rad (inside the joint limits
+  // for every shipped pose)
+  std::vector<double> q(6);
+  for (int j = 0; j < 6; ++j) q[j] = r.base->q_initial[j] + d.Uniform(-0.25, 0.25);
+  d.SetVector("robot.q_initial", q);
 
   // the stylus: a synthetic trace of any kind, with tremor, with or without the hand model
   const std::string m = "master.synthetic.";
@@ -160,7 +180,7 @@ RandomScenario DrawScenario(unsigned seed) {
   d.Set("ik.max_angular_rad_per_s", d.LogUniform(0.05, 10.0));
   d.SetBool("ik.gravity_compensation", d.Coin(0.8));
   d.SetBool("ik.velocity_compensation", d.Coin(0.3));
-  if (r.base == "seiko_press") {
+  if (r.base->name == "seiko_press") {
     const std::string s = "ik.seiko.";
     d.Set(s + "max_normal_force_n", d.Uniform(1.0, 50.0));
     d.Set(s + "force_rate_n_per_s", d.LogUniform(1.0, 200.0));
@@ -273,20 +293,18 @@ class PropertySink final : public TickSink {
 };
 
 // "" if every property held for `seed`, else what failed
-std::string CheckSeed(unsigned seed, const std::vector<std::string>& texts, std::string* yaml) {
-  const RandomScenario drawn = DrawScenario(seed);
+std::string CheckSeed(unsigned seed, const std::vector<Base>& bases, std::string* yaml) {
+  const RandomScenario drawn = DrawScenario(seed, bases);
   Scenario scenario;
   try {
     std::vector<SourcedOverride> sets;
     for (const std::string& s : drawn.sets) sets.push_back({s, "--set "});
-    const std::string path = SourceTreeRoot() + "/scenarios/" + drawn.base + ".yaml";
-    const std::size_t base = drawn.base == "box_press" ? 0 : drawn.base == "free_motion" ? 1 : 2;
-    scenario = LoadScenarioText(path, texts[base], sets);
+    scenario = LoadScenarioText(drawn.base->path, drawn.base->text, sets);
   } catch (const std::exception& e) {
     std::string all;
     for (const std::string& s : drawn.sets) all += " --set '" + s + "'";
     return std::string("the generator drew a scenario the loader refuses: ") + e.what() +
-           "\n  teleop run scenarios/" + drawn.base + ".yaml" + all;
+           "\n  teleop run scenarios/" + drawn.base->name + ".yaml" + all;
   }
   *yaml = ResolvedYaml(scenario);
   try {
@@ -330,10 +348,7 @@ std::string CheckSeed(unsigned seed, const std::vector<std::string>& texts, std:
 class RandomScenariosTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(RandomScenariosTest, PropertiesHoldOnEveryTick) {
-  std::vector<std::string> texts;
-  for (const char* name : {"box_press", "free_motion", "seiko_press"}) {
-    texts.push_back(ReadScenarioFile(SourceTreeRoot() + "/scenarios/" + name + ".yaml"));
-  }
+  const std::vector<Base> bases = LoadBases();
   const long total = EnvLong("TELEOP_RANDOM_SCENARIOS", kDefaultScenarios);
   const long only = EnvLong("TELEOP_RANDOM_SEED", -1);
   const int shard = GetParam();
@@ -341,7 +356,7 @@ TEST_P(RandomScenariosTest, PropertiesHoldOnEveryTick) {
   for (long seed = shard; seed < total; seed += kShards) {
     if (only >= 0 && seed != only) continue;
     std::string yaml;
-    const std::string failure = CheckSeed(static_cast<unsigned>(seed), texts, &yaml);
+    const std::string failure = CheckSeed(static_cast<unsigned>(seed), bases, &yaml);
     ++checked;
     if (failure.empty()) continue;
     const std::string file = yaml.empty() ? ""
