@@ -88,6 +88,7 @@ add_library(teleop_app STATIC
   run/scenario_inputs_check.cc
   run/figure_catalog.cc
   run/interrupt.cc
+  run/output_estimate.cc
   run/realtime_priority.cc
   run/rig_model.cc
   run/run_mcap.cc

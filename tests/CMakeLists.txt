@@ -97,6 +97,7 @@ add_executable(app_tests
   app/study_report_test.cc
   app/ros2_messages_test.cc
   app/run_mcap_test.cc
+  app/output_estimate_test.cc
   app/scenario_loader_test.cc
   app/resolved_rate_ik_kdl_test.cc
   app/scene_model_test.cc
@@ -152,6 +153,7 @@ add_executable(integration_tests
   integration/baseline_test.cc
   integration/interrupt_test.cc
   integration/run_outcome_test.cc
+  integration/resource_bounds_test.cc
   integration/run_report_test.cc
   integration/sweep_test.cc
   integration/scenario_regression_test.cc

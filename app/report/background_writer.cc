@@ -1,5 +1,6 @@
 #include "app/report/background_writer.h"
 
+#include <cerrno>
 #include <cstring>
 
 namespace teleop::app {
@@ -54,7 +55,9 @@ void BackgroundWriter::WriteQueued() {
     lock.unlock();
     // the disk is written outside the lock: the producer can hand over meanwhile
     const bool ok = skip || std::fwrite(chunk.data(), 1, chunk.size(), file_) == chunk.size();
+    const int error = errno;
     lock.lock();
+    if (!ok && !failed_) error_number_ = error;
     if (!ok) failed_ = true;
     spare_.push_back(std::move(chunk));
     drained_.notify_one();
@@ -74,7 +77,10 @@ bool BackgroundWriter::Finish() {
     }
     queued_.notify_one();
     thread_.join();
-    if (std::fflush(file_) != 0) failed_ = true;
+    if (std::fflush(file_) != 0 && !failed_) {
+      error_number_ = errno;
+      failed_ = true;
+    }
   }
   return !failed_;
 }

@@ -35,6 +35,8 @@ class BackgroundWriter {
   void Append(const char* data, std::size_t size);
   /// Writes everything appended and stops the thread; false if a write failed. Idempotent.
   bool Finish();
+  /// After a failed Finish: the errno of the first failed write (ENOSPC, EFBIG, ...).
+  int error_number() const { return error_number_; }
 
  private:
   static constexpr std::size_t kChunkBytes = 256 * 1024;
@@ -54,6 +56,7 @@ class BackgroundWriter {
   std::vector<std::vector<char>> spare_;  // guarded by mutex_
   bool finishing_{false};                 // guarded by mutex_
   bool failed_{false};                    // guarded by mutex_
+  int error_number_{0};                   // guarded by mutex_ (read after the join)
   bool finished_{false};                  // the producer's
   std::thread thread_;
 };

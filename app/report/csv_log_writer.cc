@@ -1,5 +1,6 @@
 #include "app/report/csv_log_writer.h"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -54,7 +55,7 @@ void CsvLogWriter::WriteRow(const double* values, std::size_t count) {
   if (background_) {
     background_->Append(line_.data(), n);
   } else if (std::fwrite(line_.data(), 1, n, file_.stream()) != n) {
-    throw OutputError(file_.path() + ": write failed");
+    throw OutputError(file_.path() + ": write failed (" + std::strerror(errno) + ")");
   }
   ++rows_;
 }
@@ -64,7 +65,10 @@ void CsvLogWriter::WriteInBackground() {
 }
 
 void CsvLogWriter::Commit() {
-  if (background_ && !background_->Finish()) throw OutputError(file_.path() + ": write failed");
+  if (background_ && !background_->Finish()) {
+    throw OutputError(file_.path() + ": write failed (" +
+                      std::strerror(background_->error_number()) + ")");
+  }
   file_.Commit();
 }
 

@@ -20,6 +20,7 @@
 #include "app/report/json_writer.h"
 #include "app/report/plots.h"
 #include "app/report/udp_telemetry.h"
+#include "app/run/output_estimate.h"
 #include "app/run/realtime_priority.h"
 #include "app/run/run_mcap.h"
 #include "app/run/tick_log.h"
@@ -348,6 +349,9 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   const std::vector<std::string>& columns = model->log_columns();
   result.out_dir =
       options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + scenario.name : options.out_dir;
+  // what the run will write must fit (app/run/output_estimate.h): refused now, not after hours
+  CheckOutputsFit(EstimateOutputs(scenario, options, columns.size()), result.out_dir,
+                  FreeDiskBytes(result.out_dir), AvailableMemoryBytes());
   // live telemetry: checked before anything is written
   std::unique_ptr<UdpTelemetry> telemetry;
   if (!options.telemetry_url.empty()) {
@@ -511,15 +515,17 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
 
   if (trace) trace->Commit();
   if (options.write_outputs) {
-    if (log) {
-      log->Commit();
-    } else {
-      Remove(result.out_dir + "/log.csv");
-    }
+    // run.mcap before log.csv: its writes all happen beside the loop, so a full disk is found
+    // here, while an unpaced log's is found in the loop; failing first, it commits nothing
     if (mcap) {
       mcap->Commit(SummaryMetadata(scenario, result));
     } else {
       Remove(result.out_dir + "/run.mcap");
+    }
+    if (log) {
+      log->Commit();
+    } else {
+      Remove(result.out_dir + "/log.csv");
     }
     WriteFileAtomically(result.out_dir + "/scenario.resolved.yaml", ResolvedYaml(scenario));
     WriteFileAtomically(result.out_dir + "/summary.json", SummaryJson(scenario, result));
