@@ -18,6 +18,18 @@ namespace {
 
 constexpr const char* kGnuplot = "gnuplot";
 
+// the last 12 bytes of every complete PNG: the empty IEND chunk (length 0, "IEND", its CRC)
+bool EndsAsPng(const std::string& path) {
+  static constexpr unsigned char kIend[12] = {0,   0,   0,    0,    'I',  'E',
+                                              'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) return false;
+  unsigned char tail[12];
+  const bool read = std::fseek(file, -12, SEEK_END) == 0 && std::fread(tail, 1, 12, file) == 12;
+  std::fclose(file);
+  return read && std::memcmp(tail, kIend, 12) == 0;
+}
+
 std::string Trim(const std::string& s) {
   const auto first = s.find_first_not_of(" \t\r");
   if (first == std::string::npos) return {};
@@ -148,6 +160,12 @@ void RenamePartialsIntoPlace(const std::vector<std::string>& paths) {
   for (const std::string& path : paths) {
     if (!std::filesystem::exists(path + kPartialSuffix)) {
       throw OutputError(path + ": gnuplot wrote nothing");
+    }
+    // gnuplot exits 0 when its output cannot be written (a full disk, a file-size limit): the
+    // PNG is then cut short, without the IEND chunk that ends every PNG (RFC 2083, 4.1.4)
+    if (path.size() > 4 && path.compare(path.size() - 4, 4, ".png") == 0 &&
+        !EndsAsPng(path + kPartialSuffix)) {
+      throw OutputError(path + ": write failed (gnuplot's PNG is cut short: is the disk full?)");
     }
   }
   for (const std::string& path : paths) {

@@ -41,8 +41,9 @@ void RunGnuplot(const std::string& script, const std::string& file,
                 const std::function<bool()>& cancelled = {});
 
 /// Renames every "<path>.partial" of `paths` to <path>, after checking that all exist (else
-/// OutputError "<path>: gnuplot wrote nothing", nothing renamed). Throws OutputError naming the
-/// path if a rename fails.
+/// OutputError "<path>: gnuplot wrote nothing", nothing renamed) and that every .png among them
+/// is complete (gnuplot exits 0 on a full disk, leaving a PNG cut short: OutputError "<path>:
+/// write failed (...)", nothing renamed). Throws OutputError naming the path if a rename fails.
 void RenamePartialsIntoPlace(const std::vector<std::string>& paths);
 
 /// Removes every registered "<plot>.partial" still there when it goes out of scope.

@@ -114,7 +114,11 @@ struct DiskFullCase {
   const char* name;
   std::vector<std::string> options;
   rlim_t max_file_bytes;
-  const char* failed_file;
+  const char* failed_file;  ///< the message names <out>/<failed_file>...: write failed (<reason>
+  const char* reason;
+  /// the log, run.mcap and summary are committed before this file is written (the plots): then
+  /// only the plots must be the earlier run's
+  bool after_commit{false};
 };
 
 class DiskFull : public ::testing::TestWithParam<DiskFullCase> {};
@@ -126,8 +130,7 @@ TEST_P(DiskFull, IsExit3NamingTheFileAndLeavesTheEarlierOutputs) {
   const std::string dir = testing::TestTempDir();
   fs::remove_all(dir + "/out");
   std::vector<std::string> args = {
-      "run",   Scenario("free_motion"), "--out", dir + "/out", "--quiet", "--no-plots",
-      "--set", "duration_s=3"};
+      "run", Scenario("free_motion"), "--out", dir + "/out", "--quiet", "--set", "duration_s=3"};
   args.insert(args.end(), c.options.begin(), c.options.end());
   std::vector<std::string> first = args;
   first.insert(first.end(), {"--set", "haptics.stiffness_n_per_m=300"});  // other bytes
@@ -137,14 +140,27 @@ TEST_P(DiskFull, IsExit3NamingTheFileAndLeavesTheEarlierOutputs) {
 
   const testing::ChildResult r = RunTeleopWithFileLimit(args, dir + "/full", c.max_file_bytes);
   EXPECT_EQ(r.code, 3) << r.err;
-  EXPECT_NE(r.err.find(dir + "/out/" + c.failed_file + ": write failed (File too large)"),
-            std::string::npos)
+  const std::size_t named = r.err.find(dir + "/out/" + c.failed_file);
+  EXPECT_NE(named, std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(std::string(": write failed (") + c.reason, named), std::string::npos)
       << r.err;
-  const auto after = Contents(dir + "/out");
-  ASSERT_EQ(after.size(), earlier.size());
+  auto after = Contents(dir + "/out");
+  std::vector<std::pair<std::string, std::string>> expected = earlier;
+  if (c.after_commit) {
+    const auto plots_only = [](std::vector<std::pair<std::string, std::string>>* files) {
+      files->erase(std::remove_if(files->begin(), files->end(),
+                                  [](const auto& f) { return f.first.rfind("plots/", 0) != 0; }),
+                   files->end());
+    };
+    for (const auto& f : after) EXPECT_EQ(f.first.find(".partial"), std::string::npos) << f.first;
+    plots_only(&after);
+    plots_only(&expected);
+    ASSERT_EQ(expected.size(), 4u);
+  }
+  ASSERT_EQ(after.size(), expected.size());
   for (std::size_t i = 0; i < after.size(); ++i) {
-    EXPECT_EQ(after[i].first, earlier[i].first);
-    EXPECT_TRUE(after[i].second == earlier[i].second) << after[i].first << " changed";
+    EXPECT_EQ(after[i].first, expected[i].first);
+    EXPECT_TRUE(after[i].second == expected[i].second) << after[i].first << " changed";
   }
 }
 
@@ -153,15 +169,28 @@ INSTANTIATE_TEST_SUITE_P(
     Writers, DiskFull,
     ::testing::Values(
         // the log fills the disk while the run goes on (its 1 MB buffer flushed from the loop)
-        DiskFullCase{"LogCsv", {}, 512 * 1024, "log.csv"},
+        DiskFullCase{"LogCsv", {}, 512 * 1024, "log.csv", "File too large"},
         // a paced run's log is written by its BackgroundWriter, its failure found at the end
         // (without run.mcap, which would fail first: it is committed first)
-        DiskFullCase{"LogCsvInBackground", {"--speed", "max", "--no-mcap"}, 512 * 1024, "log.csv"},
+        DiskFullCase{"LogCsvInBackground",
+                     {"--speed", "max", "--no-mcap"},
+                     512 * 1024,
+                     "log.csv",
+                     "File too large"},
         // run.mcap (written beside the loop) is the larger file: it fails, the log does not
         DiskFullCase{"RunMcap",
                      {"--mcap-compression", "none", "--set", "rates.log_every=1"},
                      4 * 1024 * 1024,
-                     "run.mcap"}),
+                     "run.mcap",
+                     "File too large"},
+        // a 20-ms log (18 kB) fits, the plots (30 to 85 kB each) do not: gnuplot exits 0 with its
+        // PNG cut short, which must not be renamed into place
+        DiskFullCase{"Plots",
+                     {"--no-mcap", "--no-report", "--set", "duration_s=0.02"},
+                     24 * 1024,
+                     "plots/",
+                     "gnuplot's PNG is cut short",
+                     true}),
     [](const ::testing::TestParamInfo<DiskFullCase>& info) { return info.param.name; });
 
 }  // namespace
