@@ -162,7 +162,8 @@ target_link_libraries(integration_tests PRIVATE teleop_app teleop_test_support G
   teleop_warnings)
 # the interrupt tests signal a child `teleop run`: the built binary
 add_dependencies(integration_tests teleop)
-target_compile_definitions(integration_tests PRIVATE TELEOP_BINARY="$<TARGET_FILE:teleop>")
+target_compile_definitions(integration_tests PRIVATE TELEOP_BINARY="$<TARGET_FILE:teleop>"
+  $<$<BOOL:${TELEOP_WITH_RENDER}>:TELEOP_WITH_RENDER>)
 gtest_discover_tests(integration_tests PROPERTIES LABELS integration ENVIRONMENT "${TELEOP_TEST_ENV}"
   DISCOVERY_TIMEOUT 30)
 

@@ -31,12 +31,14 @@ VideoEncoder::VideoEncoder(std::string path, int width, int height, double fps)
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   const std::string rate = std::to_string(fps);
   const std::string partial = path_ + ".partial";
-  const char* argv[] = {"ffmpeg",     "-hide_banner",  "-loglevel",  "error",      "-y",
-                        "-f",         "rawvideo",      "-pix_fmt",   "rgb24",      "-s",
-                        size.c_str(), "-framerate",    rate.c_str(), "-i",         "pipe:0",
-                        "-an",        "-c:v",          "libx264",    "-preset",    "veryfast",
-                        "-pix_fmt",   "yuv420p",       "-movflags",  "+faststart", "-f",
-                        "mp4",        partial.c_str(), nullptr};
+  // -xerror: ffmpeg 5.1 otherwise exits 0 when it cannot write the file's end ("Error writing
+  // trailer": a full disk), leaving a video cut short
+  const char* argv[] = {"ffmpeg",   "-hide_banner", "-loglevel",     "error",      "-y",
+                        "-xerror",  "-f",           "rawvideo",      "-pix_fmt",   "rgb24",
+                        "-s",       size.c_str(),   "-framerate",    rate.c_str(), "-i",
+                        "pipe:0",   "-an",          "-c:v",          "libx264",    "-preset",
+                        "veryfast", "-pix_fmt",     "yuv420p",       "-movflags",  "+faststart",
+                        "-f",       "mp4",          partial.c_str(), nullptr};
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);

@@ -104,6 +104,10 @@ RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
 
 /// Runs `scenario` (and its variants). Throws ScenarioError, ModelError, MujocoLoadError,
 /// TraceError, DeviceError, RenderError or OutputError; the output directory is then as it was.
+/// Before anything is written, what the run will write must fit on the output folder's file
+/// system and its plots in memory (app/run/output_estimate.h), else ScenarioError with the
+/// estimate; a write that fails later (a full disk) is an OutputError or RenderError naming the
+/// file.
 /// With robot.backend hardware the loop is paced on the wall clock (real_time_factor ≈ 1) and
 /// rendering is refused (ScenarioError: it needs the simulation). A robot Read or Write that
 /// returns kFailed ends the run: the robot is deactivated (it holds) and a DeviceError names what

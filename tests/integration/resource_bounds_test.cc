@@ -114,7 +114,7 @@ struct DiskFullCase {
   const char* name;
   std::vector<std::string> options;
   rlim_t max_file_bytes;
-  const char* failed_file;  ///< the message names <out>/<failed_file>...: write failed (<reason>
+  const char* failed_file;  ///< the message names <out>/<failed_file>, then <reason>
   const char* reason;
   /// the log, run.mcap and summary are committed before this file is written (the plots): then
   /// only the plots must be the earlier run's
@@ -142,8 +142,7 @@ TEST_P(DiskFull, IsExit3NamingTheFileAndLeavesTheEarlierOutputs) {
   EXPECT_EQ(r.code, 3) << r.err;
   const std::size_t named = r.err.find(dir + "/out/" + c.failed_file);
   EXPECT_NE(named, std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(std::string(": write failed (") + c.reason, named), std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find(c.reason, named), std::string::npos) << r.err;
   auto after = Contents(dir + "/out");
   std::vector<std::pair<std::string, std::string>> expected = earlier;
   if (c.after_commit) {
@@ -165,33 +164,46 @@ TEST_P(DiskFull, IsExit3NamingTheFileAndLeavesTheEarlierOutputs) {
 }
 
 // free_motion for 3 s: log.csv about 2.7 MB, run.mcap about 1.4 MB (zstd) or 5.1 MB (none)
-INSTANTIATE_TEST_SUITE_P(
-    Writers, DiskFull,
-    ::testing::Values(
-        // the log fills the disk while the run goes on (its 1 MB buffer flushed from the loop)
-        DiskFullCase{"LogCsv", {}, 512 * 1024, "log.csv", "File too large"},
-        // a paced run's log is written by its BackgroundWriter, its failure found at the end
-        // (without run.mcap, which would fail first: it is committed first)
-        DiskFullCase{"LogCsvInBackground",
-                     {"--speed", "max", "--no-mcap"},
-                     512 * 1024,
-                     "log.csv",
-                     "File too large"},
-        // run.mcap (written beside the loop) is the larger file: it fails, the log does not
-        DiskFullCase{"RunMcap",
-                     {"--mcap-compression", "none", "--set", "rates.log_every=1"},
-                     4 * 1024 * 1024,
-                     "run.mcap",
-                     "File too large"},
-        // a 20-ms log (18 kB) fits, the plots (30 to 85 kB each) do not: gnuplot exits 0 with its
-        // PNG cut short, which must not be renamed into place
-        DiskFullCase{"Plots",
-                     {"--no-mcap", "--no-report", "--set", "duration_s=0.02"},
-                     24 * 1024,
-                     "plots/",
-                     "gnuplot's PNG is cut short",
-                     true}),
-    [](const ::testing::TestParamInfo<DiskFullCase>& info) { return info.param.name; });
+std::vector<DiskFullCase> DiskFullCases() {
+  return {// the log fills the disk while the run goes on (its 1 MB buffer flushed from the loop)
+          DiskFullCase{"LogCsv", {}, 512 * 1024, "log.csv", ": write failed (File too large"},
+          // a paced run's log is written by its BackgroundWriter, its failure found at the end
+          // (without run.mcap, which would fail first: it is committed first)
+          DiskFullCase{"LogCsvInBackground",
+                       {"--speed", "max", "--no-mcap"},
+                       512 * 1024,
+                       "log.csv",
+                       ": write failed (File too large"},
+          // run.mcap (written beside the loop) is the larger file: it fails, the log does not
+          DiskFullCase{"RunMcap",
+                       {"--mcap-compression", "none", "--set", "rates.log_every=1"},
+                       4 * 1024 * 1024,
+                       "run.mcap",
+                       ": write failed (File too large"},
+          // a 20-ms log (18 kB) fits, the plots (30 to 85 kB each) do not: gnuplot exits 0 with its
+          // PNG cut short, which must not be renamed into place
+          DiskFullCase{"Plots",
+                       {"--no-mcap", "--no-report", "--set", "duration_s=0.02"},
+                       24 * 1024,
+                       "plots/",
+                       ": write failed (gnuplot's PNG is cut short",
+                       true},
+#ifdef TELEOP_WITH_RENDER
+          // a log of 3 rows, the video (about 30 kB) does not fit: ffmpeg cannot write its end
+          DiskFullCase{"Video",
+                       {"--render", "--no-mcap", "--no-report", "--no-plots", "--set",
+                        "rates.log_every=1000", "--set", "duration_s=2"},
+                       6 * 1024,
+                       "video.mp4",
+                       ": ffmpeg failed to encode the video"}
+#endif
+  };
+}
+
+INSTANTIATE_TEST_SUITE_P(Writers, DiskFull, ::testing::ValuesIn(DiskFullCases()),
+                         [](const ::testing::TestParamInfo<DiskFullCase>& info) {
+                           return info.param.name;
+                         });
 
 }  // namespace
 }  // namespace teleop::app
