@@ -97,6 +97,7 @@ add_executable(app_tests
   app/study_report_test.cc
   app/ros2_messages_test.cc
   app/run_mcap_test.cc
+  app/output_estimate_test.cc
   app/scenario_loader_test.cc
   app/resolved_rate_ik_kdl_test.cc
   app/scene_model_test.cc
@@ -152,6 +153,7 @@ add_executable(integration_tests
   integration/baseline_test.cc
   integration/interrupt_test.cc
   integration/run_outcome_test.cc
+  integration/resource_bounds_test.cc
   integration/run_report_test.cc
   integration/sweep_test.cc
   integration/scenario_regression_test.cc
@@ -161,7 +163,8 @@ target_link_libraries(integration_tests PRIVATE teleop_app teleop_test_support G
   teleop_warnings)
 # the interrupt tests signal a child `teleop run`: the built binary
 add_dependencies(integration_tests teleop)
-target_compile_definitions(integration_tests PRIVATE TELEOP_BINARY="$<TARGET_FILE:teleop>")
+target_compile_definitions(integration_tests PRIVATE TELEOP_BINARY="$<TARGET_FILE:teleop>"
+  $<$<BOOL:${TELEOP_WITH_RENDER}>:TELEOP_WITH_RENDER>)
 gtest_discover_tests(integration_tests PROPERTIES LABELS integration ENVIRONMENT "${TELEOP_TEST_ENV}"
   DISCOVERY_TIMEOUT 30)
 
