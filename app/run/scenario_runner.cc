@@ -170,24 +170,28 @@ ExpectationResult Judge(const Expectation& e, const Figures& figures) {
   return {e, value, true, ""};
 }
 
-// the figures of one session of `model`, writing nothing (variants)
-RunReport RunFiguresOnly(const std::shared_ptr<const RigModel>& model) {
-  Session session(model);
-  const Scenario& s = model->scenario();
+}  // namespace
+
+RunReport RunFiguresOnly(Session* session, const std::vector<TickSink*>& extra_sinks) {
+  const RigModel& model = session->model();
+  const Scenario& s = model.scenario();
   ClockSink clock;
-  MetricsSink metrics(s.rates.haptic_hz, session.intention(), s.master.stale_after_s);
-  InteractionSink interaction(model->pipeline_config(), s.rates.haptic_hz);
+  MetricsSink metrics(s.rates.haptic_hz, session->intention(), s.master.stale_after_s);
+  InteractionSink interaction(model.pipeline_config(), s.rates.haptic_hz);
   std::unique_ptr<SeikoSink> seiko;
-  DeviceSink device(&session);
+  DeviceSink device(session);
   std::vector<TickSink*> sinks = {&clock, &metrics, &interaction};
   if (s.ik.solver == IkSolverKind::kSeiko) {
-    seiko = std::make_unique<SeikoSink>(model->robot_table().effort_n_m,
+    seiko = std::make_unique<SeikoSink>(model.robot_table().effort_n_m,
                                         s.ik.seiko.torque_limit_fraction, s.rates.haptic_hz);
     sinks.push_back(seiko.get());
   }
   sinks.push_back(&device);
-  return RunTicks(&session, sinks);
+  sinks.insert(sinks.end(), extra_sinks.begin(), extra_sinks.end());
+  return RunTicks(session, sinks);
 }
+
+namespace {
 
 // A viewed run: the window was opened before anything was written; the loop runs in its own
 // thread (the window must stay on this one) and never waits for it. The window closes when the
@@ -487,7 +491,8 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
         loaded.variants.clear();
         changed = std::make_shared<const Scenario>(std::move(loaded));
       }
-      result.variants.emplace_back(variant.name, RunFiguresOnly(RigModel::Build(*changed)).figures);
+      Session session(RigModel::Build(*changed));
+      result.variants.emplace_back(variant.name, RunFiguresOnly(&session).figures);
     }
   }
 

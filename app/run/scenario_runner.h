@@ -102,6 +102,10 @@ RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
                    const std::atomic<int>* interrupts = nullptr,
                    const std::atomic<bool>* stop_requested = nullptr);
 
+/// One session's figures with nothing written (a variant's, a test's): RunTicks with the figure
+/// sinks of every run (clock, metrics, interaction, SEIKO's when on, devices), then `extra_sinks`.
+RunReport RunFiguresOnly(Session* session, const std::vector<TickSink*>& extra_sinks = {});
+
 /// Runs `scenario` (and its variants). Throws ScenarioError, ModelError, MujocoLoadError,
 /// TraceError, DeviceError, RenderError or OutputError; the output directory is then as it was.
 /// Before anything is written, what the run will write must fit on the output folder's file

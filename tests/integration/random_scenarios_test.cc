@@ -311,22 +311,9 @@ std::string CheckSeed(unsigned seed, const std::vector<Base>& bases, std::string
     const std::shared_ptr<const RigModel> model = RigModel::Build(scenario);
     Session session(model);
     const Scenario& s = model->scenario();
-    ClockSink clock;
-    MetricsSink metrics(s.rates.haptic_hz, session.intention(), s.master.stale_after_s);
-    InteractionSink interaction(model->pipeline_config(), s.rates.haptic_hz);
-    std::unique_ptr<SeikoSink> seiko;
-    DeviceSink device(&session);
     PropertySink properties(session, s.haptics.coupling.max_force_n,
                             dynamic_cast<const SimulatedStylus*>(&session.device()));
-    std::vector<TickSink*> sinks = {&clock, &metrics, &interaction};
-    if (s.ik.solver == IkSolverKind::kSeiko) {
-      seiko = std::make_unique<SeikoSink>(model->robot_table().effort_n_m,
-                                          s.ik.seiko.torque_limit_fraction, s.rates.haptic_hz);
-      sinks.push_back(seiko.get());
-    }
-    sinks.push_back(&device);
-    sinks.push_back(&properties);
-    const RunReport report = RunTicks(&session, sinks);
+    const RunReport report = RunFiguresOnly(&session, {&properties});
     if (properties.violations() > 0) {
       return std::to_string(properties.violations()) + " violations, the first at " +
              properties.first();
