@@ -44,6 +44,21 @@ if(TELEOP_WITH_OPENHAPTICS)
   message(STATUS "OpenHaptics: ${OPENHAPTICS_INCLUDE_DIR}, ${OPENHAPTICS_HD_LIBRARY}")
 endif()
 
+# sanitizers for every target of ours (the whole suite runs instrumented in its own build folder:
+# tests/sanitize/run_sanitized_suite.sh, the ctests sanitize_asan and sanitize_tsan)
+set(TELEOP_SANITIZE "" CACHE STRING
+  "Instrument every target: address,undefined (ASan + UBSan) or thread (TSan); empty: none")
+set_property(CACHE TELEOP_SANITIZE PROPERTY STRINGS "" "address,undefined" "thread")
+if(TELEOP_SANITIZE)
+  if(NOT TELEOP_SANITIZE MATCHES "^(address,undefined|thread)$")
+    message(FATAL_ERROR "TELEOP_SANITIZE=${TELEOP_SANITIZE}: expected address,undefined or thread")
+  endif()
+  # a finding stops the process (non-zero exit) instead of printing and going on
+  add_compile_options(-fsanitize=${TELEOP_SANITIZE} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${TELEOP_SANITIZE})
+endif()
+
 # one warning policy for every target of ours
 add_library(teleop_warnings INTERFACE)
 target_compile_options(teleop_warnings INTERFACE -Wall -Wextra -Wpedantic

@@ -258,10 +258,39 @@ target_compile_definitions(slurm_tests PRIVATE TELEOP_BINARY="$<TARGET_FILE:tele
 gtest_discover_tests(slurm_tests PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster
   ENVIRONMENT "${TELEOP_TEST_ENV}" TIMEOUT 300 DISCOVERY_TIMEOUT 30)
 
-add_subdirectory(bench)
+if(NOT TELEOP_SANITIZE)
+  add_subdirectory(bench)
 
-# fuzz: libFuzzer targets built with clang++, each fuzzed briefly by ctest (label fuzz)
-add_subdirectory(fuzz)
+  # fuzz: libFuzzer targets built with clang++, each fuzzed briefly by ctest (label fuzz)
+  add_subdirectory(fuzz)
+
+  # sanitizers (labels asan, tsan): the project built again with clang++ and -fsanitize in
+  # build/sanitize/<kind>, and its tests run there (tests/sanitize/run_sanitized_suite.sh). ASan +
+  # UBSan take the whole suite but the benchmarks and fuzz targets (already instrumented); TSan the
+  # suites of tests/sanitize/thread_tests.txt. Each uses both cores, so it runs alone.
+  set(_sanitized_options -DTELEOP_WITH_RENDER=${TELEOP_WITH_RENDER}
+    -DTELEOP_WITH_VIEWER=${TELEOP_WITH_VIEWER} -DTELEOP_STRICT=${TELEOP_STRICT})
+  set(_tsan_targets teleop app_tests integration_tests touch_tests)
+  if(TELEOP_WITH_RENDER)
+    list(APPEND _tsan_targets render_tests)
+  endif()
+  if(TELEOP_WITH_VIEWER)
+    list(APPEND _tsan_targets viewer_tests)
+  endif()
+  list(JOIN _tsan_targets "," _tsan_targets)
+  foreach(kind IN ITEMS asan tsan)
+    if(kind STREQUAL "asan")
+      set(_targets all)
+    else()
+      set(_targets ${_tsan_targets})
+    endif()
+    add_test(NAME sanitize_${kind}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/run_sanitized_suite.sh ${kind}
+        ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sanitize/${kind} ${TELEOP_CLANGXX}
+        ${CMAKE_GENERATOR} ${_targets} ${_sanitized_options})
+    set_tests_properties(sanitize_${kind} PROPERTIES LABELS ${kind} RUN_SERIAL TRUE TIMEOUT 2400)
+  endforeach()
+endif()
 
 # run.mcap read by independent readers: Node.js with Foxglove's @mcap/core, @foxglove/rosmsg and
 # @foxglove/rosmsg2-serialization (tests/js: package.json and its lock file, installed by

@@ -8,6 +8,8 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "app/render/osmesa_context.h"
 
@@ -61,6 +63,11 @@ VideoEncoder::~VideoEncoder() {
 }
 
 void VideoEncoder::Push(std::vector<unsigned char> frame) {
+  // ffmpeg reads a raw stream of fixed-size frames: one short frame would shift every later one
+  if (frame.size() != frame_bytes_) {
+    throw std::invalid_argument(path_ + ": a frame of " + std::to_string(frame.size()) +
+                                " bytes, expected " + std::to_string(frame_bytes_));
+  }
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [this] { return queue_.size() < kQueueFrames || write_failed_; });
   if (write_failed_) throw RenderError(path_ + ": ffmpeg stopped reading frames");

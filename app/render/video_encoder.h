@@ -23,7 +23,8 @@ class VideoEncoder {
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;
 
-  /// Queues one frame of width·height·3 bytes, top row first.
+  /// Queues one frame of width·height·3 bytes, top row first; another size is
+  /// std::invalid_argument.
   void Push(std::vector<unsigned char> frame);
   /// Flushes, waits for ffmpeg and renames the file into place. Throws RenderError if ffmpeg
   /// failed.

@@ -15,6 +15,7 @@
 #include "app/study/slurm_launcher.h"
 #include "app/study/study_loader.h"
 #include "app/study/study_results.h"
+#include "tests/support/crash_with_signal.h"
 #include "tests/support/temp_file.h"
 
 namespace teleop::app {
@@ -70,7 +71,7 @@ TEST(StudyLauncher, EveryRunIsRecordedHoweverItEnds) {
         f.WriteComplete(r, dir, 1.25);
         return 0;
       case 1:
-        std::raise(SIGSEGV);  // a crash in the middle of the study
+        testing::CrashWithSigsegv();  // a crash in the middle of the study
         return 0;
       case 2:
         f.WriteComplete(r, dir, 3.5);

@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <map>
 
+#include "tests/support/crash_with_signal.h"
+
 namespace teleop::app {
 namespace {
 
@@ -45,7 +47,7 @@ TEST(WorkerPool, AJobThatCrashesEndsOnlyItself) {
   WorkerPool pool;
   pool.Start(0, [](std::string* message) -> int {
     *message = "about to crash";
-    std::raise(SIGSEGV);
+    testing::CrashWithSigsegv();
     return 0;
   });
   pool.Start(1, [](std::string*) -> int { std::abort(); });
