@@ -39,10 +39,10 @@ case $kind in
     ;;
   tsan)
     sanitize=thread
-    # one suite per line, '#' starts a comment: the regex ^(A|B|...)\.
-    suites=$(sed -e 's/#.*//' -e 's/[[:space:]]//g' "$here/thread_tests.txt" | grep -v '^$' |
-      paste -sd'|')
-    select=(-R "^(${suites})\.")
+    # a suite or Suite.Test per line, '#' starts a comment: the regex ^(A|B\.C|...)(\.|/|$)
+    suites=$(sed -e 's/#.*//' -e 's/[[:space:]]//g' -e 's/\./\\./g' "$here/thread_tests.txt" |
+      grep -v '^$' | paste -sd'|')
+    select=(-R "^(${suites})(\.|/|\$)")
     ;;
   *)
     echo "$0: unknown sanitizer '$kind' (expected asan or tsan)" >&2
