@@ -153,6 +153,7 @@ Status DynamixelBus::Transact(DxlInstruction instruction, std::uint16_t address,
     fault_.decode = DxlDecodeStatus::kBadLength;
     return {StatusCode::kFailed, "dynamixel: the request cannot be encoded (ID or length)"};
   }
+  ++counters_.transactions;
   const int attempts = config_.max_retries + 1;
   for (int attempt = 1; attempt <= attempts; ++attempt) {
     if (attempt > 1) ++retries_;
@@ -173,7 +174,10 @@ Status DynamixelBus::Transact(DxlInstruction instruction, std::uint16_t address,
     fault_.address = address;
     fault_.length = length;
     fault_.attempts = attempt;
-    if (!done) continue;
+    if (!done) {
+      Count(fault_.failure);
+      continue;
+    }
     if (alert_id < 0) {
       fault_ = DxlFault{};
       return Status::Ok();
@@ -197,9 +201,41 @@ Status DynamixelBus::Transact(DxlInstruction instruction, std::uint16_t address,
                       Attempt(&id, 1, 1, &status, &ignored_id, &ignored_error);
     fault_ = alert;
     fault_.hardware_error_status = read ? status : -1;
+    ++counters_.hardware_alerts;
+    ++counters_.failed;
     return {StatusCode::kFailed, Detail(DxlFailure::kHardwareAlert)};
   }
+  ++counters_.failed;
   return {StatusCode::kFailed, Detail(fault_.failure)};
+}
+
+void DynamixelBus::Count(DxlFailure failure) noexcept {
+  switch (failure) {
+    case DxlFailure::kTimeout:
+      ++counters_.timeouts;
+      break;
+    case DxlFailure::kBadCrc:
+      ++counters_.bad_crc;
+      break;
+    case DxlFailure::kMalformed:
+      ++counters_.malformed;
+      break;
+    case DxlFailure::kWrongId:
+      ++counters_.wrong_id;
+      break;
+    case DxlFailure::kWrongLength:
+      ++counters_.wrong_length;
+      break;
+    case DxlFailure::kServoError:
+      ++counters_.servo_errors;
+      break;
+    case DxlFailure::kPortError:
+      ++counters_.port_errors;
+      break;
+    case DxlFailure::kNone:
+    case DxlFailure::kHardwareAlert:
+      break;
+  }
 }
 
 bool DynamixelBus::Attempt(const std::uint8_t* reply_ids, std::size_t n_replies,

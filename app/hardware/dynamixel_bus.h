@@ -65,6 +65,24 @@ struct DxlFault {
   int errno_value{0};             ///< kPortError
 };
 
+/// Failed attempts by cause, since construction: each attempt counts once, under the first
+/// problem it met (a lost reply in the middle of a Sync Read shows as the next servo's reply
+/// where the lost one was expected: kWrongId; a lost last reply as a timeout).
+struct DxlBusCounters {
+  long transactions{0};  ///< calls that sent a request
+  long failed{0};        ///< calls that failed after their last attempt
+  long timeouts{0};
+  long bad_crc{0};
+  long malformed{0};
+  long wrong_id{0};
+  long wrong_length{0};
+  long servo_errors{0};
+  long port_errors{0};
+  long hardware_alerts{0};
+  /// Attempts that met a corrupted or lost reply: every cause but the servo's and the port's.
+  long garbled() const { return timeouts + bad_crc + malformed + wrong_id + wrong_length; }
+};
+
 /// Model number and firmware version, as a Ping reports them.
 struct DxlPingInfo {
   std::uint16_t model_number{0};
@@ -114,6 +132,7 @@ class DynamixelBus {
   const SerialPort& port() const { return *port_; }
   /// Transactions attempted again after a failed attempt, since construction.
   long retries() const { return retries_; }
+  const DxlBusCounters& counters() const { return counters_; }
 
  private:
   // sends `request`, then collects one status packet from each of reply_ids in order, each with
@@ -125,6 +144,7 @@ class DynamixelBus {
   bool Attempt(const std::uint8_t* reply_ids, std::size_t n_replies, std::uint16_t reply_length,
                std::uint8_t* reply_data, int* alert_id, std::uint8_t* alert_error) noexcept;
   [[noreturn]] void Throw() const;
+  void Count(DxlFailure failure) noexcept;  // a failed attempt
 
   SerialPort* port_;
   DynamixelBusConfig config_;
@@ -135,6 +155,7 @@ class DynamixelBus {
   std::array<std::uint8_t, kDxlMaxPacketBytes> scratch_{};
   std::array<const char*, kDxlMaxId + 1> names_{};
   long retries_{0};
+  DxlBusCounters counters_;
 };
 
 }  // namespace teleop::app

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "app/hardware/device_error.h"
@@ -35,6 +36,23 @@ std::int16_t Signed16(const std::uint8_t* bytes) {
   return static_cast<std::int16_t>(GetLittleEndian(bytes, 2));
 }
 
+// a reply lost or garbled on the line: worth trying again at the next state read
+bool OnTheLine(DxlFailure failure) {
+  switch (failure) {
+    case DxlFailure::kTimeout:
+    case DxlFailure::kBadCrc:
+    case DxlFailure::kMalformed:
+    case DxlFailure::kWrongId:
+    case DxlFailure::kWrongLength:
+      return true;
+    default:
+      return false;
+  }
+}
+
+constexpr const char* kAwayDetail = "DynamixelRobot: a servo is away, holding";
+constexpr const char* kLostDetail = "dynamixel: a servo gave no state for servo_lost_s";
+
 }  // namespace
 
 std::string DynamixelRobotConfig::Validate() const {
@@ -49,6 +67,7 @@ std::string DynamixelRobotConfig::Validate() const {
   if (!(stale_command_s > 0.0 && stale_command_s <= 3600.0)) {
     return "stale_command_s must be in (0, 3600] s";
   }
+  if (!(servo_lost_s > 0.0 && servo_lost_s <= 60.0)) return "servo_lost_s must be in (0, 60] s";
   if (!(xm540_torque_constant_n_m_per_a > 0.0 && std::isfinite(xm540_torque_constant_n_m_per_a)) ||
       !(xm430_torque_constant_n_m_per_a > 0.0 && std::isfinite(xm430_torque_constant_n_m_per_a))) {
     return "torque constants must be finite and > 0 N·m/A";
@@ -191,7 +210,9 @@ void DynamixelRobot::Activate() {
     if (j < kPrimaries && ids[k] == primary_ids_[j])
       present_ticks_[j++] = Signed32(&positions[4 * k]);
   }
-  faulted_ = holding_ = have_command_ = have_state_ = false;
+  faulted_ = holding_ = have_command_ = have_state_ = lost_ = away_ = false;
+  counters_ = DynamixelRobotCounters{};
+  n_recoveries_ = 0;
   fault_ = DxlFault{};
   fault_detail_ = "";
   active_ = true;
@@ -250,14 +271,10 @@ Status DynamixelRobot::Read(double t_s, RobotState* state) noexcept {
   const bool fresh =
       have_state_ && t_s >= last_read_t_s_ && t_s - last_read_t_s_ < config_.state_period_s;
   if (!fresh) {
+    ++counters_.state_reads;
     const Status s = bus_->SyncRead(kStateAddress, kStateBytes, primary_ids_.data(), kPrimaries,
                                     read_buffer_.data());
-    if (!s.ok()) {
-      Fail(s.detail, true);
-      *state = state_;
-      state->valid = false;
-      return {StatusCode::kFailed, s.detail};
-    }
+    if (!s.ok()) return Missed(t_s, s, state);
     for (int j = 0; j < kPrimaries; ++j) {
       const std::uint8_t* block = &read_buffer_[j * kStateBytes];
       const std::int16_t current = Signed16(block);
@@ -266,6 +283,15 @@ Status DynamixelRobot::Read(double t_s, RobotState* state) noexcept {
       state_.q[j] = (present_ticks_[j] - kDxlCenterTick) * kDxlRadPerTick;
       state_.qdot[j] = velocity * kDxlRadPerSPerVelocityUnit;
       state_.effort[j] = current * torque_constant_n_m_per_unit_[j];
+    }
+    if (away_) {
+      Status fatal;
+      if (!Recover(&fatal)) {
+        if (fatal.code != StatusCode::kFailed) return Missed(t_s, fatal, state);
+        *state = state_;
+        state->valid = false;
+        return fatal;
+      }
     }
     state_.t_s = t_s;
     state_.X_BE = chain_.Forward(state_.q);
@@ -283,6 +309,7 @@ Status DynamixelRobot::Write(double t_s, const JointCommand& command) noexcept {
   if (faulted_) return {StatusCode::kFailed, fault_detail_};
   if (!active_) return {StatusCode::kFailed, "DynamixelRobot: Write while not active"};
   if (!std::isfinite(t_s)) return {StatusCode::kNonFiniteInput, "DynamixelRobot: non-finite time"};
+  if (away_) return {StatusCode::kStaleInput, kAwayDetail};
   if (!command.issued) {
     if (have_command_ && !holding_ && t_s - last_command_t_s_ > config_.stale_command_s) {
       holding_ = true;
@@ -317,8 +344,113 @@ Status DynamixelRobot::Write(double t_s, const JointCommand& command) noexcept {
   return Status::Ok();
 }
 
+Status DynamixelRobot::Missed(double t_s, const Status& status, RobotState* state) noexcept {
+  *state = state_;
+  state->valid = false;
+  if (!OnTheLine(bus_->last_fault().failure)) {
+    Fail(status.detail, true);
+    return {StatusCode::kFailed, status.detail};
+  }
+  ++counters_.missed_reads;
+  const std::chrono::steady_clock::time_point now = std::chrono::steady_clock::now();
+  if (!away_) {
+    away_ = true;
+    away_since_ = now;
+    away_t_s_ = t_s;
+    ++counters_.away;
+    Hold();
+  }
+  // the next try after state_period_s, as a good read
+  last_read_t_s_ = t_s;
+  const double away_s = std::chrono::duration<double>(now - away_since_).count();
+  counters_.longest_away_s = std::max(counters_.longest_away_s, away_s);
+  if (away_s > config_.servo_lost_s) {
+    lost_ = true;
+    return Fail(kLostDetail, true);
+  }
+  return {StatusCode::kStaleInput, kAwayDetail};
+}
+
+bool DynamixelRobot::Recover(Status* fatal) noexcept {
+  *fatal = Status::Ok();
+  std::array<std::uint8_t, kVx300sServos.size()> ids{}, torque{};
+  for (std::size_t k = 0; k < kVx300sServos.size(); ++k) ids[k] = kVx300sServos[k].id;
+  // on the line, judged as a missed state read (the caller's Missed); otherwise fatal here
+  const auto failed = [&](const Status& s) {
+    *fatal = s;
+    if (OnTheLine(bus_->last_fault().failure)) {
+      fatal->code = StatusCode::kStaleInput;
+    } else {
+      Fail(s.detail, true);
+    }
+    return false;
+  };
+  Status s = bus_->SyncRead(kDxlTorqueEnable.address, 1, ids.data(), ids.size(), torque.data());
+  if (!s.ok()) return failed(s);
+  std::uint16_t restarted = 0;
+  for (std::size_t k = 0; k < kVx300sServos.size(); ++k) {
+    if (torque[k] != 0) continue;
+    // its RAM as Activate left it: the goal where the horn is (no jump), the profile, torque on
+    const std::uint8_t id = ids[k];
+    std::array<std::uint8_t, kCommandBytes> block{};
+    s = bus_->Read(id, kDxlPresentPosition.address, 4, &block[8]);
+    if (!s.ok()) return failed(s);
+    PutLittleEndian(accel_ms_, 4, &block[0]);
+    PutLittleEndian(moving_ms_, 4, &block[4]);
+    s = bus_->Write(id, kCommandAddress, block.data(), kCommandBytes);
+    if (!s.ok()) return failed(s);
+    const std::uint8_t on = 1;
+    s = bus_->Write(id, kDxlTorqueEnable.address, &on, 1);
+    if (!s.ok()) return failed(s);
+    restarted = static_cast<std::uint16_t>(restarted | (1u << k));
+    ++counters_.restarts;
+  }
+  const double away_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - away_since_).count();
+  counters_.longest_away_s = std::max(counters_.longest_away_s, away_s);
+  if (restarted != 0) {
+    if (n_recoveries_ < kMaxRecoveries) recoveries_[n_recoveries_] = {away_t_s_, away_s, restarted};
+    ++n_recoveries_;
+  }
+  away_ = false;
+  return true;
+}
+
+std::vector<std::string> DynamixelRobot::warnings() const {
+  std::vector<std::string> out;
+  const int n = std::min(n_recoveries_, kMaxRecoveries);
+  for (int i = 0; i < n; ++i) {
+    const DynamixelRecovery& r = recoveries_[i];
+    std::string servos;
+    for (std::size_t k = 0; k < kVx300sServos.size(); ++k) {
+      if ((r.restarted & (1u << k)) == 0) continue;
+      if (!servos.empty()) servos += ", ";
+      servos +=
+          "servo ID " + std::to_string(kVx300sServos[k].id) + " (" + kVx300sServos[k].name + ")";
+    }
+    char when[96];
+    std::snprintf(when, sizeof(when), " at t = %.3f s, after %.2f s without a state", r.t_s,
+                  r.away_s);
+    out.push_back("robot: " + servos + " restarted (torque off)" + when +
+                  "; goal, profile and torque set again, the run went on");
+  }
+  if (n_recoveries_ > kMaxRecoveries) {
+    out.push_back("robot: " + std::to_string(n_recoveries_ - kMaxRecoveries) +
+                  " more servo restarts recovered");
+  }
+  return out;
+}
+
 std::string DynamixelRobot::DescribeFailure() const {
   if (!faulted_) return {};
+  if (lost_ && bus_) {
+    char lost[128];
+    std::snprintf(lost, sizeof(lost),
+                  "; no good state read for more than %.2f s (servo_lost_s): the servo is lost, "
+                  "the arm holds",
+                  config_.servo_lost_s);
+    return bus_->Describe(fault_) + lost;
+  }
   if (fault_.failure != DxlFailure::kNone && bus_) return bus_->Describe(fault_);
   return "serial port " + config_.port + ": " + fault_detail_;
 }

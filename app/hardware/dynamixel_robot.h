@@ -35,8 +35,23 @@
 ///
 /// Hold = goal := the latest present position read (one Sync Write). The arm holds when no
 /// command has been issued for stale_command_s after the last one (Write returns kStaleInput until
-/// the next command), on a non-finite command (refused, kNonFiniteInput), and on a fatal error.
-/// Fatal: a transaction that still fails after its retries, or a servo's hardware-error alert;
+/// the next command), on a non-finite command (refused, kNonFiniteInput), while a servo is away
+/// (below), and on a fatal error.
+///
+/// A servo away: a state read that fails on every attempt for a reply lost or garbled on the line
+/// (timeout, CRC, malformed, wrong ID or length) is not fatal. The arm holds at once, Read returns
+/// the previous state with valid false (kStaleInput) and tries again after state_period_s, and
+/// Write sends nothing (kStaleInput). The first good read after that checks Torque Enable on all
+/// nine servos (one Sync Read): a servo that restarted meanwhile (a power blip, a Reboot — the
+/// ROBOTIS e-Manual, Protocol 2.0, Reboot (0x08): it comes back with torque off and its RAM items
+/// at their initial values) gets its RAM setup again, in the order Activate uses — goal := its
+/// present position, Profile Acceleration / Velocity, torque on — and the run goes on; warnings()
+/// names it. A servo that gives no good state for servo_lost_s of wall time is lost: fatal.
+/// Limitation: a shadow (IDs 3, 5) never answers a state read, so its restart is seen only at
+/// the check after some other servo's away period.
+///
+/// Fatal: a transaction that still fails after its retries (other than the state read above),
+/// a servo lost, a servo's hardware-error alert (only a reboot clears it: left to the operator);
 /// Read and Write then return kFailed (latched until Activate) and DescribeFailure() names the
 /// port, the servo and the cause.
 ///
@@ -55,9 +70,11 @@
 /// (max_retries + 1) × timeout_s per transaction.
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "app/hardware/dynamixel_bus.h"
 #include "app/hardware/serial_port.h"
@@ -76,6 +93,22 @@ struct DynamixelServoSpec {
   bool reverse;               ///< Drive Mode bit 0
   std::uint8_t secondary_id;  ///< the master's ID for a shadow, 255 (off) otherwise
   int joint;                  ///< the arm joint it drives (shadows too), −1 for the gripper
+};
+
+/// What the backend met on the bus during a run (since Activate).
+struct DynamixelRobotCounters {
+  long state_reads{0};         ///< Sync Reads of the state
+  long missed_reads{0};        ///< state reads that failed on every attempt (the state was held)
+  long away{0};                ///< periods of consecutive missed reads
+  long restarts{0};            ///< servos found restarted (torque off) and set up again
+  double longest_away_s{0.0};  ///< the longest away period [s, wall clock]
+};
+
+/// One away period that ended with a restarted servo set up again (for warnings()).
+struct DynamixelRecovery {
+  double t_s{0.0};             ///< the run's time at the first missed read
+  double away_s{0.0};          ///< wall time without a good state
+  std::uint16_t restarted{0};  ///< bit k: kVx300sServos[k] was found with torque off
 };
 
 /// The nine servos of the ViperX 300s, by ID.
@@ -98,6 +131,8 @@ struct DynamixelRobotConfig {
   int max_retries{2};               ///< further attempts per transaction, 0–10
   double state_period_s{0.01};      ///< Read() refreshes at most this often [s], in [0, 1]
   double stale_command_s{0.5};      ///< hold after this long without a command [s], in (0, 3600]
+  /// A servo without a good state read for this long is lost [s of wall time], in (0, 60].
+  double servo_lost_s{2.0};
   bool torque_off_on_deactivate{false};
   double xm540_torque_constant_n_m_per_a{10.6 / 4.4};  ///< XM540-W270 at 12 V
   double xm430_torque_constant_n_m_per_a{4.1 / 2.3};   ///< XM430-W350 at 12 V
@@ -129,6 +164,12 @@ class DynamixelRobot final : public RobotBackend {
   bool faulted() const { return faulted_; }
   /// The bus, after Configure() (for its retry count).
   const DynamixelBus* bus() const { return bus_.get(); }
+  const DynamixelRobotCounters& counters() const { return counters_; }
+  /// True while a servo is away (see the file comment).
+  bool away() const { return away_; }
+  /// The restarts recovered since Activate, in words ("robot: servo ID 4 (elbow) restarted ...").
+  /// Not real-time (allocates).
+  std::vector<std::string> warnings() const;
 
  private:
   static constexpr int kPrimaries = kNumArmJoints;
@@ -137,6 +178,10 @@ class DynamixelRobot final : public RobotBackend {
   Status Fail(const char* detail, bool from_bus) noexcept;
   Status WriteProfileAndGoals(std::uint32_t accel_ms, std::uint32_t moving_ms,
                               const std::array<std::int32_t, kPrimaries>& ticks) noexcept;
+  // a state read (or the check after it) failed on every attempt: away, lost or fatal
+  Status Missed(double t_s, const Status& status, RobotState* state) noexcept;
+  // after an away period: true once every servo has torque on again (restarted ones set up)
+  bool Recover(Status* fatal) noexcept;
   [[noreturn]] void ThrowServo(const DynamixelServoSpec& servo, const std::string& what) const;
 
   SerialChain chain_;
@@ -160,7 +205,15 @@ class DynamixelRobot final : public RobotBackend {
   bool holding_{false};
   bool faulted_{false};
   const char* fault_detail_{""};
-  DxlFault fault_;  ///< the bus fault behind a fatal error (failure kNone if not from the bus)
+  DxlFault fault_;    ///< the bus fault behind a fatal error (failure kNone if not from the bus)
+  bool lost_{false};  ///< the fatal error is a servo lost (servo_lost_s)
+  bool away_{false};
+  double away_t_s_{0.0};
+  std::chrono::steady_clock::time_point away_since_{};
+  DynamixelRobotCounters counters_;
+  static constexpr int kMaxRecoveries = 16;
+  std::array<DynamixelRecovery, kMaxRecoveries> recoveries_{};
+  int n_recoveries_{0};  ///< may exceed kMaxRecoveries (the first ones are kept)
 };
 
 }  // namespace teleop::app

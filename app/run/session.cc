@@ -38,6 +38,10 @@ std::unique_ptr<DynamixelRobot> MakeHardwareArm(const Scenario& scenario,
   return std::make_unique<DynamixelRobot>(chain, config);
 }
 
+// the Dynamixel figures, in DeviceFigureNames' order
+constexpr std::size_t kFirstDynamixelFigure = 9;
+constexpr std::size_t kDynamixelFigures = 10;
+
 }  // namespace
 
 Session::Session(std::shared_ptr<const RigModel> model, const SessionPacing& pacing)
@@ -55,7 +59,9 @@ Session::Session(std::shared_ptr<const RigModel> model, const SessionPacing& pac
 
   // the arm
   if (scenario.robot.backend == RobotBackendKind::kHardware) {
-    robot_ = MakeHardwareArm(scenario, chain);
+    std::unique_ptr<DynamixelRobot> arm = MakeHardwareArm(scenario, chain);
+    dxl_ = arm.get();
+    robot_ = std::move(arm);
     robot_->Configure();
     robot_->Activate();
     // the loop runs on the wall clock: the arm moves in real time
@@ -169,10 +175,17 @@ void Session::Stop(double t_s) noexcept {
 
 const std::vector<std::string>& Session::DeviceFigureNames() {
   static const std::vector<std::string> names = {
-      "udp.received",    "udp.accepted",  "udp.malformed",      "udp.out_of_order",
-      "udp.stale",       "udp.empty",     "udp.receive_errors", "udp.forces_sent",
-      "udp.send_errors", "pacer.overruns", "pacer.realtime"};
+      "udp.received", "udp.accepted", "udp.malformed", "udp.out_of_order", "udp.stale", "udp.empty",
+      "udp.receive_errors", "udp.forces_sent", "udp.send_errors",
+      // the real arm's bus (DynamixelRobotCounters, DxlBusCounters)
+      "dynamixel.state_reads", "dynamixel.missed_reads", "dynamixel.retries", "dynamixel.bad_crc",
+      "dynamixel.timeouts", "dynamixel.wrong_id", "dynamixel.malformed", "dynamixel.away",
+      "dynamixel.restarts", "dynamixel.longest_away_s", "pacer.overruns", "pacer.realtime"};
   return names;
+}
+
+std::vector<std::string> Session::DeviceWarnings() const {
+  return dxl_ != nullptr ? dxl_->warnings() : std::vector<std::string>{};
 }
 
 Figures Session::DeviceFigures() const {
@@ -185,6 +198,23 @@ Figures Session::DeviceFigures() const {
                                     c.receive_errors, c.forces_sent, c.send_errors};
     for (std::size_t i = 0; i < std::size(values); ++i) {
       figures.push_back({names[i], static_cast<double>(values[i])});
+    }
+  }
+  if (dxl_ != nullptr && dxl_->bus() != nullptr) {
+    const DynamixelRobotCounters& r = dxl_->counters();
+    const DxlBusCounters& b = dxl_->bus()->counters();
+    const double values[kDynamixelFigures] = {static_cast<double>(r.state_reads),
+                                              static_cast<double>(r.missed_reads),
+                                              static_cast<double>(dxl_->bus()->retries()),
+                                              static_cast<double>(b.bad_crc),
+                                              static_cast<double>(b.timeouts),
+                                              static_cast<double>(b.wrong_id),
+                                              static_cast<double>(b.malformed + b.wrong_length),
+                                              static_cast<double>(r.away),
+                                              static_cast<double>(r.restarts),
+                                              r.longest_away_s};
+    for (std::size_t i = 0; i < kDynamixelFigures; ++i) {
+      figures.push_back({names[kFirstDynamixelFigure + i], values[i]});
     }
   }
   if (pacer_) {

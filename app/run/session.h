@@ -26,6 +26,7 @@
 
 namespace teleop::app {
 
+class DynamixelRobot;
 class MujocoRobot;
 class MouseStylus;
 class UdpStylus;
@@ -77,6 +78,8 @@ class Session {
   /// overruns); only those that apply.
   Figures DeviceFigures() const;
   static const std::vector<std::string>& DeviceFigureNames();
+  /// What the live devices met and recovered from (a servo restarted mid-run), in words.
+  std::vector<std::string> DeviceWarnings() const;
 
  private:
   std::shared_ptr<const RigModel> model_;
@@ -86,6 +89,7 @@ class Session {
   std::unique_ptr<WallClockPacer> pacer_;
   std::unique_ptr<HapticDevice> device_;
   const UdpStylus* udp_{nullptr};
+  const DynamixelRobot* dxl_{nullptr};
   MouseStylus* mouse_{nullptr};
   std::unique_ptr<StylusSource> link_;
   StylusSource* stylus_{nullptr};

@@ -284,6 +284,7 @@ void ProgressSink::Finish(RunReport* /*report*/) {
 void DeviceSink::Finish(RunReport* report) {
   const Figures figures = session_->DeviceFigures();
   Append(figures, report);
+  for (const std::string& warning : session_->DeviceWarnings()) report->warnings.push_back(warning);
   const double overruns = FigureValue(figures, "pacer.overruns");
   if (std::isfinite(overruns) && overruns > kOverrunWarningFraction * ticks_) {
     std::string warning = "pacer: " + Format("%.0f", overruns) + " of " +

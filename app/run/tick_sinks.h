@@ -14,7 +14,8 @@
 ///   VideoSink        video.mp4 (render.frames, render.fps); encoded by Complete()
 ///   ProgressSink     a progress line on a terminal; no figures
 ///   DeviceSink       the live devices' figures (Session::DeviceFigureNames) and the input that
-///                    never arrived (a UDP stylus with no sender); warns when more than
+///                    never arrived (a UDP stylus with no sender), a servo restarted mid-run and
+///                    recovered (Session::DeviceWarnings); warns when more than
 ///                    kOverrunWarningFraction of a paced run's ticks were late
 ///   ViewerSink       the tick as a ViewFrame for the viewer window (viewer.frames, viewer.fps,
 ///                    viewer.paused_s)

@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <stdexcept>
+#include <vector>
 
 #include "app/hardware/device_error.h"
 #include "app/hardware/dynamixel_control_table.h"
@@ -300,6 +302,78 @@ TEST_F(DynamixelBusTest, AHardwareAlertDeliversTheDataAndNamesTheErrorBits) {
       << text;
   EXPECT_TRUE(bus_.Reboot(2).ok() || bus_.last_fault().failure == DxlFailure::kHardwareAlert);
   EXPECT_TRUE(bus_.Ping(2, &info).ok());
+}
+
+// 200 pings on a bus with line noise, no retries: the emulator's noise and the bus's counts
+struct NoisyPings {
+  long corrupted{0}, lost{0}, failed_pings{0};
+  DxlBusCounters counters;
+};
+
+NoisyPings PingThroughNoise(std::uint64_t seed) {
+  testing::DynamixelEmulatorOptions options;
+  options.reply_fault_probability = 0.2;
+  options.seed = seed;
+  DynamixelEmulator emulator(options);
+  SerialPort port(emulator.port());
+  DynamixelBus bus(&port, DynamixelBusConfig{0.05, 0});
+  NoisyPings r;
+  for (int k = 0; k < 200; ++k) {
+    DxlPingInfo info;
+    if (!bus.Ping(static_cast<std::uint8_t>(1 + k % 9), &info).ok()) ++r.failed_pings;
+  }
+  r.corrupted = emulator.corrupted_replies();
+  r.lost = emulator.lost_replies();
+  r.counters = bus.counters();
+  return r;
+}
+
+TEST(DynamixelEmulatorNoise, ReplyFaultsAreDrawnFromTheSeedAndEachFailsItsAttempt) {
+  const NoisyPings r = PingThroughNoise(7);
+  // the n-th reply's fate depends on the seed alone
+  const NoisyPings again = PingThroughNoise(7);
+  EXPECT_EQ(again.corrupted, r.corrupted);
+  EXPECT_EQ(again.lost, r.lost);
+  const NoisyPings other = PingThroughNoise(8);
+  EXPECT_NE(std::make_pair(other.corrupted, other.lost), std::make_pair(r.corrupted, r.lost));
+  // 20 % of 200, half each
+  EXPECT_GT(r.corrupted, 8);
+  EXPECT_GT(r.lost, 8);
+  EXPECT_LT(r.corrupted + r.lost, 75);
+  // each corrupted or lost reply fails its ping (a machine too busy to answer in 50 ms fails
+  // more), and every failure is counted under its cause
+  EXPECT_GE(r.failed_pings, r.corrupted + r.lost);
+  EXPECT_EQ(r.counters.failed, r.failed_pings);
+  EXPECT_EQ(r.counters.transactions, 200);
+  EXPECT_EQ(r.counters.garbled(), r.failed_pings);
+  EXPECT_GE(r.counters.timeouts, r.lost);  // a corrupted length can leave it waiting too
+}
+
+TEST_F(DynamixelBusTest, ARestartedServoIsSilentThenBackWithItsRamReset) {
+  bus_.WriteOrThrow(2, kDxlProfileVelocity.address, 4, 300);
+  bus_.WriteOrThrow(2, kDxlTorqueEnable.address, 1, 1);
+  bus_.WriteOrThrow(2, kDxlGoalPosition.address, 4, 2100);
+  const std::uint32_t drive = emulator_.Register(2, kDxlDriveMode);
+  emulator_.RebootServo(2, 0.3);
+  EXPECT_TRUE(emulator_.Rebooting(2));
+  DxlPingInfo info;
+  EXPECT_EQ(bus_.Ping(2, &info).code, StatusCode::kFailed);
+  EXPECT_EQ(bus_.last_fault().failure, DxlFailure::kTimeout);
+  // its neighbours answer meanwhile
+  EXPECT_TRUE(bus_.Ping(1, &info).ok());
+  while (emulator_.Rebooting(2)) ::usleep(20000);
+  EXPECT_TRUE(bus_.Ping(2, &info).ok());
+  // RAM at its power-on values, EEPROM kept
+  EXPECT_EQ(bus_.ReadOrThrow(2, kDxlTorqueEnable.address, 1), 0u);
+  EXPECT_EQ(bus_.ReadOrThrow(2, kDxlProfileVelocity.address, 4), 0u);
+  EXPECT_EQ(bus_.ReadOrThrow(2, kDxlGoalPosition.address, 4), 2048u);
+  EXPECT_EQ(emulator_.Register(2, kDxlDriveMode), drive);
+  EXPECT_EQ(emulator_.reboots(), 1);
+  // a Reboot instruction restarts it the same way
+  bus_.WriteOrThrow(2, kDxlProfileVelocity.address, 4, 300);
+  EXPECT_TRUE(bus_.Reboot(2).ok());
+  EXPECT_EQ(bus_.ReadOrThrow(2, kDxlProfileVelocity.address, 4), 0u);
+  EXPECT_EQ(emulator_.reboots(), 2);
 }
 
 TEST_F(DynamixelBusTest, TransactionsAllocateNothing) {

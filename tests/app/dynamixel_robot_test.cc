@@ -1,6 +1,7 @@
 // The real-arm backend against the emulated bus (manual clock): configuration checks and modes,
 // goals along the servo profile, reverse joints, shadows, effort, limits, and holding on
-// non-finite, stale and failed commands.
+// non-finite, stale and failed commands; holding while a servo is away, and setting up again a
+// servo that restarted.
 #include "app/hardware/dynamixel_robot.h"
 
 #include <gtest/gtest.h>
@@ -399,13 +400,124 @@ TEST_F(DynamixelRobotTest, AFatalErrorHoldsAndIsReported) {
   EXPECT_EQ(robot.Read(0.62, &state).code, StatusCode::kFailed);
 }
 
-TEST_F(DynamixelRobotTest, ALostBusIsFatalAndActivateRecovers) {
+TEST_F(DynamixelRobotTest, AStateReadLostOnEveryAttemptHoldsAndTheNextReadGoesOn) {
   DynamixelRobot robot(chain_, Config());
   robot.Configure();
   robot.Activate();
   RobotState state;
+  ASSERT_TRUE(robot.Write(0.0, Command(Home() + JointVector::Constant(0.3), 1.0, 0.2)).ok());
+  emulator_.AdvanceTime(0.5);
+  ASSERT_TRUE(robot.Read(0.5, &state).ok());
   emulator_.DropNextReplies(3 * 6);  // every reply of three attempts
-  EXPECT_EQ(robot.Read(0.0, &state).code, StatusCode::kFailed);
+  const Status s = robot.Read(0.51, &state);
+  EXPECT_EQ(s.code, StatusCode::kStaleInput);
+  EXPECT_STREQ(s.detail, "DynamixelRobot: a servo is away, holding");
+  EXPECT_FALSE(state.valid);
+  EXPECT_FALSE(robot.faulted());
+  EXPECT_TRUE(robot.away());
+  // held where last read, and no command goes out while away
+  std::int32_t held[6];
+  for (int j = 0; j < 6; ++j) {
+    held[j] = static_cast<std::int32_t>(emulator_.Register(kPrimary[j], kDxlGoalPosition));
+  }
+  EXPECT_EQ(robot.Write(0.511, Command(Home())).code, StatusCode::kStaleInput);
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_EQ(static_cast<std::int32_t>(emulator_.Register(kPrimary[j], kDxlGoalPosition)),
+              held[j]);
+  }
+  // the next read, a state period later, is good again; nothing had restarted
+  EXPECT_TRUE(robot.Read(0.52, &state).ok());
+  EXPECT_TRUE(state.valid);
+  EXPECT_FALSE(robot.away());
+  EXPECT_EQ(robot.counters().missed_reads, 1);
+  EXPECT_EQ(robot.counters().away, 1);
+  EXPECT_EQ(robot.counters().restarts, 0);
+  EXPECT_TRUE(robot.warnings().empty());
+  EXPECT_EQ(robot.bus()->counters().timeouts, 3);
+  EXPECT_EQ(robot.bus()->retries(), 2);
+  EXPECT_TRUE(robot.Write(0.53, Command(Home())).ok());
+}
+
+TEST_F(DynamixelRobotTest, ARestartedServoIsSetUpAgainWithoutAJumpAndTheRunGoesOn) {
+  DynamixelRobot robot(chain_, Config());
+  robot.Configure();
+  robot.Activate();
+  RobotState state;
+  ASSERT_TRUE(robot.Write(0.0, Command(Home() + JointVector::Constant(0.3), 1.0, 0.2)).ok());
+  emulator_.AdvanceTime(0.5);
+  ASSERT_TRUE(robot.Read(0.5, &state).ok());
+  const std::int32_t elbow_at = emulator_.PresentPosition(4);
+  emulator_.RebootServo(4, 1.0);  // a power blip: silent for 1 s, then torque off, RAM reset
+  EXPECT_EQ(emulator_.Register(4, kDxlTorqueEnable), 0u);
+  EXPECT_EQ(emulator_.Register(4, kDxlProfileVelocity), 0u);
+  // its Goal Position is the stale one of power-on: torque on alone would jump there
+  EXPECT_EQ(static_cast<std::int32_t>(emulator_.Register(4, kDxlGoalPosition)), Ticks(Home()[2]));
+  {
+    testing::AllocationCounter counter;
+    EXPECT_EQ(robot.Read(0.51, &state).code, StatusCode::kStaleInput);
+    EXPECT_EQ(robot.Read(0.52, &state).code, StatusCode::kStaleInput);
+    EXPECT_EQ(counter.count(), 0u);
+  }
+  EXPECT_TRUE(robot.away());
+  emulator_.AdvanceTime(1.1);
+  {
+    testing::AllocationCounter counter;
+    EXPECT_TRUE(robot.Read(0.53, &state).ok());
+    EXPECT_EQ(counter.count(), 0u);
+  }
+  EXPECT_FALSE(robot.away());
+  // set up as Activate does: the goal where the horn is, the last command's profile, torque on
+  EXPECT_EQ(emulator_.Register(4, kDxlTorqueEnable), 1u);
+  EXPECT_EQ(static_cast<std::int32_t>(emulator_.Register(4, kDxlGoalPosition)), elbow_at);
+  EXPECT_EQ(emulator_.PresentPosition(4), elbow_at);
+  EXPECT_EQ(emulator_.Register(4, kDxlProfileVelocity), 1000u);
+  EXPECT_EQ(emulator_.Register(4, kDxlProfileAcceleration), 200u);
+  for (int id = 1; id <= 9; ++id) EXPECT_EQ(emulator_.Register(id, kDxlTorqueEnable), 1u) << id;
+  EXPECT_EQ(robot.counters().restarts, 1);
+  EXPECT_EQ(robot.counters().missed_reads, 2);
+  const std::vector<std::string> warnings = robot.warnings();
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].rfind("robot: servo ID 4 (elbow) restarted (torque off) at t = 0.510 s", 0),
+            0u)
+      << warnings[0];
+  EXPECT_TRUE(robot.Write(0.54, Command(Home())).ok());
+}
+
+TEST_F(DynamixelRobotTest, AServoAwayLongerThanServoLostSIsFatalAndNamed) {
+  DynamixelRobotConfig config = Config();
+  config.servo_lost_s = 0.2;  // each failed read waits 3 × 50 ms
+  DynamixelRobot robot(chain_, config);
+  robot.Configure();
+  robot.Activate();
+  RobotState state;
+  emulator_.SetAbsent(6, true);
+  Status s;
+  int reads = 0;
+  for (; reads < 20; ++reads) {
+    s = robot.Read(0.01 * reads, &state);
+    if (s.code != StatusCode::kStaleInput) break;
+  }
+  EXPECT_EQ(s.code, StatusCode::kFailed);
+  EXPECT_GE(reads, 1);
+  EXPECT_TRUE(robot.faulted());
+  const std::string what = robot.DescribeFailure();
+  EXPECT_NE(what.find("servo ID 6 (forearm_roll): the status packet came from ID 7 in reply to "
+                      "Sync Read of 10 bytes at address 126 (3 attempts); no good state read for "
+                      "more than 0.20 s (servo_lost_s)"),
+            std::string::npos)
+      << what;
+}
+
+TEST_F(DynamixelRobotTest, ABusThatNeverAnswersIsLostAndActivateRecovers) {
+  DynamixelRobotConfig config = Config();
+  config.servo_lost_s = 0.1;
+  DynamixelRobot robot(chain_, config);
+  robot.Configure();
+  robot.Activate();
+  RobotState state;
+  emulator_.DropNextReplies(3 * 6 * 2);  // every reply of two reads' three attempts
+  EXPECT_EQ(robot.Read(0.0, &state).code, StatusCode::kStaleInput);
+  EXPECT_EQ(robot.Read(0.01, &state).code, StatusCode::kFailed);
   const std::string what = robot.DescribeFailure();
   EXPECT_NE(what.find("servo ID 1 (waist): no status packet within 50 ms in reply to Sync Read of "
                       "10 bytes at address 126 (3 attempts)"),
@@ -469,6 +581,9 @@ TEST(DynamixelRobotConfig, ValidateNamesTheField) {
   c = {};
   c.max_retries = 20;
   EXPECT_EQ(c.Validate(), "max_retries must be in [0, 10]");
+  c = {};
+  c.servo_lost_s = 0;
+  EXPECT_EQ(c.Validate(), "servo_lost_s must be in (0, 60] s");
   c = {};
   c.port = "";
   EXPECT_EQ(c.Validate(), "port must name the serial device");

@@ -1,6 +1,6 @@
 // `teleop run --backend hardware` end to end, against the emulated Dynamixel bus: the same outputs
-// as a simulated run, goals on the bus, and clear errors for a missing port, a servo lost mid-run
-// and a render request.
+// as a simulated run plus the bus's figures, goals on the bus, and clear errors for a missing
+// port, a servo lost mid-run and a render request.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -91,10 +91,19 @@ TEST(DynamixelRunTest, AHardwareRunOnTheEmulatedBusWritesWhatASimulatedRunWrites
   }
   EXPECT_EQ(FirstLine(hw_out + "/log.csv"), FirstLine(sim_out + "/log.csv"));
   const std::string summary = Slurp(hw_out + "/summary.json");
-  // the same figures, plus the wall-clock pacer's group that every live run has
+  // the same figures, plus the bus's and the wall-clock pacer's groups that every live run has
   std::vector<std::string> live = Keys(Slurp(sim_out + "/summary.json"));
-  live.insert(std::find(live.begin(), live.end(), "warnings"), {"pacer", "overruns", "realtime"});
+  live.insert(
+      std::find(live.begin(), live.end(), "warnings"),
+      {"dynamixel", "state_reads", "missed_reads", "retries", "bad_crc", "timeouts", "wrong_id",
+       "malformed", "away", "restarts", "longest_away_s", "pacer", "overruns", "realtime"});
   EXPECT_EQ(Keys(summary), live);
+  // a clean bus: 100 Hz state reads for 0.3 s, nothing failed
+  EXPECT_GE(Number(summary, "state_reads"), 25.0);
+  for (const char* figure :
+       {"missed_reads", "retries", "bad_crc", "timeouts", "away", "restarts"}) {
+    EXPECT_EQ(Number(summary, figure), 0.0) << figure;
+  }
   EXPECT_EQ(Number(summary, "ticks"), 300.0);
   // paced on the wall clock: the run cannot be faster than real time
   EXPECT_LE(Number(summary, "real_time_factor"), 1.01);
@@ -154,6 +163,8 @@ TEST(DynamixelRunTest, AServoLostMidRunStopsItWithTheServoNamed) {
   EXPECT_EQ(r.code, kExitDeviceError);
   EXPECT_NE(r.err.find("servo ID 4 (elbow)"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("Sync Read"), std::string::npos) << r.err;
+  // after holding for servo_lost_s (2 s by default) without a state
+  EXPECT_NE(r.err.find("servo_lost_s"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out + "/summary.json"));
   EXPECT_FALSE(std::filesystem::exists(out + "/log.csv"));
   // it holds: the goals stay where the arm was last read, torque on

@@ -150,6 +150,10 @@ TEST(RunOutcomeTest, ExpectAcceptsExactlyTheFiguresARunCanWrite) {
   }
   // the viewer's figures need a window: tests/viewer checks a viewed run writes them
   for (const std::string& name : ViewerSink::FigureNames()) written.insert(name);
+  // the bus's need the real arm: tests/app/dynamixel_run_test.cc checks a hardware run writes them
+  for (const std::string& name : DeviceSink::FigureNames()) {
+    if (name.rfind("dynamixel.", 0) == 0) written.insert(name);
+  }
   const std::vector<std::string>& catalog = FigureCatalog();
   EXPECT_EQ(written, std::set<std::string>(catalog.begin(), catalog.end()));
 

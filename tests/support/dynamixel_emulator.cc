@@ -5,6 +5,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -114,7 +115,12 @@ DynamixelEmulator::DynamixelEmulator(const DynamixelEmulatorOptions& options)
         row.joint >= 0 ? std::round(options.q_initial[row.joint] * kTicksPerRad + 2048.0) : 2048.0;
     s.q0 = s.goal = ToHorn(row.drive_mode & app::kDxlDriveReverse, reported);
     Put(&t, app::kDxlGoalPosition, static_cast<std::uint32_t>(std::lround(reported)));
+    std::copy(t.begin() + app::kDxlRamStart, t.end(), s.ram_at_power_on.begin());
   }
+  if (!(options.reply_fault_probability >= 0.0 && options.reply_fault_probability <= 1.0)) {
+    throw std::invalid_argument("DynamixelEmulator: reply_fault_probability must be in [0, 1]");
+  }
+  noise_.seed(options.seed);
 
   master_fd_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
   char name[128];
@@ -183,7 +189,7 @@ double DynamixelEmulator::Now() const {
 
 DynamixelEmulator::Servo* DynamixelEmulator::Find(std::uint8_t id) {
   for (Servo& s : servos_) {
-    if (!s.absent && s.table[app::kDxlId.address] == id) return &s;
+    if (!Silent(s) && s.table[app::kDxlId.address] == id) return &s;
   }
   return nullptr;
 }
@@ -202,7 +208,7 @@ void DynamixelEmulator::Handle(const app::DxlPacket& p) {
   switch (static_cast<DxlInstruction>(p.instruction)) {
     case DxlInstruction::kPing: {
       for (Servo& s : servos_) {
-        if (s.absent || (!broadcast && s.table[app::kDxlId.address] != p.id)) continue;
+        if (Silent(s) || (!broadcast && s.table[app::kDxlId.address] != p.id)) continue;
         if (!Injected(&s, &error)) {
           Reply(&s, error, nullptr, 0);
           continue;
@@ -234,7 +240,7 @@ void DynamixelEmulator::Handle(const app::DxlPacket& p) {
       }
       const std::uint16_t address = static_cast<std::uint16_t>(GetLittleEndian(params, 2));
       for (Servo& s : servos_) {
-        if (s.absent) continue;
+        if (Silent(s)) continue;
         const bool primary = broadcast || s.table[app::kDxlId.address] == p.id;
         const bool shadow = !primary && s.table[app::kDxlSecondaryId.address] == p.id;
         if (!primary && !shadow) continue;
@@ -250,11 +256,9 @@ void DynamixelEmulator::Handle(const app::DxlPacket& p) {
       Servo* s = broadcast ? nullptr : Find(p.id);
       if (s == nullptr) return;
       if (!Injected(s, &error)) return Reply(s, error, nullptr, 0);
-      // the status goes out first, then the servo restarts: torque off, error cleared
-      s->table[app::kDxlHardwareErrorStatus.address] = 0;
-      Reply(s, 0, nullptr, 0);
-      Freeze(s, Now());
-      s->table[app::kDxlTorqueEnable.address] = 0;
+      // the status goes out first, then the servo restarts: torque off, error cleared, RAM reset
+      Reply(s, error & ~app::kDxlAlertBit, nullptr, 0);
+      Restart(s, options_.reboot_silent_s);
       return;
     }
     case DxlInstruction::kSyncRead: {
@@ -292,7 +296,7 @@ void DynamixelEmulator::Handle(const app::DxlPacket& p) {
       }
       for (std::size_t k = 4; k + 1 + length <= n; k += 1 + length) {
         for (Servo& s : servos_) {
-          if (s.absent) continue;
+          if (Silent(s)) continue;
           const bool primary = s.table[app::kDxlId.address] == params[k];
           const bool shadow = !primary && s.table[app::kDxlSecondaryId.address] == params[k];
           if (!primary && !shadow) continue;
@@ -377,6 +381,16 @@ void DynamixelEmulator::Reply(Servo* s, std::uint8_t error, const std::uint8_t* 
     --corrupt_;
     reply_.data[reply_.size - 1] ^= 0x5A;
   }
+  if (options_.reply_fault_probability > 0.0 && Draw() < options_.reply_fault_probability) {
+    if (Draw() < 0.5) {
+      ++lost_;
+      return;
+    }
+    // one byte from the ID on (the header alone would just hide the packet) flipped
+    ++corrupted_;
+    const std::size_t at = 4 + static_cast<std::size_t>(noise_() % (reply_.size - 4));
+    reply_.data[at] ^= static_cast<std::uint8_t>(1 + noise_() % 255);
+  }
   ++replies_;
   std::size_t written = 0;
   while (written < reply_.size) {
@@ -384,6 +398,24 @@ void DynamixelEmulator::Reply(Servo* s, std::uint8_t error, const std::uint8_t* 
     if (k <= 0) return;
     written += static_cast<std::size_t>(k);
   }
+}
+
+bool DynamixelEmulator::Silent(const Servo& s) const {
+  return s.absent || (s.silent_until_s >= 0.0 && Now() < s.silent_until_s);
+}
+
+void DynamixelEmulator::Restart(Servo* s, double silent_s) {
+  const double now = Now();
+  Freeze(s, now);
+  std::copy(s->ram_at_power_on.begin(), s->ram_at_power_on.end(),
+            s->table.begin() + app::kDxlRamStart);
+  s->error_replies = 0;
+  s->silent_until_s = now + silent_s;
+  ++reboots_;
+}
+
+double DynamixelEmulator::Draw() {
+  return static_cast<double>(noise_() >> 11) * (1.0 / 9007199254740992.0);  // 53 bits
 }
 
 // ---- motion ----
@@ -614,6 +646,37 @@ void DynamixelEmulator::SetAbsent(int id, bool absent) {
   Settle();
   std::lock_guard<std::mutex> lock(mutex_);
   At(id).absent = absent;
+}
+
+void DynamixelEmulator::RebootServo(int id, double silent_s) {
+  Settle();
+  std::lock_guard<std::mutex> lock(mutex_);
+  Restart(&At(id), silent_s);
+}
+
+bool DynamixelEmulator::Rebooting(int id) const {
+  Settle();
+  std::lock_guard<std::mutex> lock(mutex_);
+  const Servo& s = At(id);
+  return s.silent_until_s >= 0.0 && Now() < s.silent_until_s;
+}
+
+long DynamixelEmulator::corrupted_replies() const {
+  Settle();
+  std::lock_guard<std::mutex> lock(mutex_);
+  return corrupted_;
+}
+
+long DynamixelEmulator::lost_replies() const {
+  Settle();
+  std::lock_guard<std::mutex> lock(mutex_);
+  return lost_;
+}
+
+long DynamixelEmulator::reboots() const {
+  Settle();
+  std::lock_guard<std::mutex> lock(mutex_);
+  return reboots_;
 }
 
 }  // namespace teleop::testing

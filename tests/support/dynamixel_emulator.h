@@ -32,6 +32,17 @@
 /// shorten them; give a servo's replies an error byte (the request then is not executed), a
 /// hardware error (alert bit on every reply, Hardware Error Status set, torque off, until a
 /// Reboot), or make a servo absent (silent), at once or after a number of Sync Reads.
+/// Line noise: with reply_fault_probability > 0 each reply is, with that probability, corrupted
+/// (one byte after the header's 0xFF 0xFF 0xFD 0x00 flipped) or lost (not sent), half each, drawn
+/// from a generator seeded with `seed`: the n-th reply's fate depends only on the seed and n.
+/// A reboot (a Reboot instruction, or RebootServo: a power blip) restarts a servo as the ROBOTIS
+/// e-Manual describes it (Protocol 2.0, Instruction Details: Reboot (0x08); XM540-W270, Control
+/// Table: the RAM area, addresses 64 and above, takes its initial values at power-on): the servo
+/// is silent for a while (it answers nothing and executes nothing), then back with every RAM item
+/// at its power-on value (Torque Enable 0, Profile Acceleration / Velocity 0, Hardware Error
+/// Status 0, Goal Position as at the emulator's start — deliberately stale, so a backend that
+/// turns torque on without writing the goal first shows as a jump). The EEPROM items (Drive
+/// Mode, Operating Mode, limits, IDs) are kept. The horn stays where it is (no gravity model).
 ///
 /// Every public call is thread-safe. Serving allocates nothing, so a test may count the
 /// allocations of the code under test while the emulator answers it.
@@ -40,6 +51,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
+#include <random>
 #include <string>
 #include <thread>
 
@@ -55,6 +67,12 @@ struct DynamixelEmulatorOptions {
   /// The arm's joint angles at start [rad] (URDF signs); the gripper starts at tick 2048.
   JointVector q_initial{JointVector::Zero()};
   std::uint8_t firmware_version{46};
+  /// The chance that a reply is corrupted or lost (see the file comment), in [0, 1].
+  double reply_fault_probability{0.0};
+  /// Seeds the line noise.
+  std::uint64_t seed{1};
+  /// How long a servo stays silent after acknowledging a Reboot instruction [s, emulator clock].
+  double reboot_silent_s{0.0};
 };
 
 class DynamixelEmulator {
@@ -96,8 +114,13 @@ class DynamixelEmulator {
   long Count(app::DxlInstruction instruction) const;
   /// Sync Writes whose block covers Goal Position (116).
   long goal_sync_writes() const;
-  /// Reply packets sent.
+  /// Reply packets sent (the corrupted ones included, the lost ones not).
   long replies() const;
+  /// Replies the line noise corrupted, and lost (reply_fault_probability).
+  long corrupted_replies() const;
+  long lost_replies() const;
+  /// Reboots so far (instructions and RebootServo).
+  long reboots() const;
 
   void CorruptNextReplies(int n);
   void DropNextReplies(int n);
@@ -114,6 +137,11 @@ class DynamixelEmulator {
   /// a Reboot.
   void InjectHardwareError(int id, std::uint8_t hardware_error_status);
   void SetAbsent(int id, bool absent);
+  /// Servo `id` restarts now, as after a power blip: torque off and RAM reset at once, silent for
+  /// silent_s [s on the emulator's clock], then answering again (see the file comment).
+  void RebootServo(int id, double silent_s);
+  /// Whether servo `id` is still silent after a reboot.
+  bool Rebooting(int id) const;
 
  private:
   struct Servo {
@@ -125,6 +153,10 @@ class DynamixelEmulator {
     std::int16_t current{0};
     std::uint8_t error{0};
     int error_replies{0};
+    // silent until then after a reboot [s, emulator clock]
+    double silent_until_s{-1.0};
+    // the RAM items at power-on (addresses kDxlRamStart..)
+    std::array<std::uint8_t, app::kDxlTableSize - app::kDxlRamStart> ram_at_power_on{};
   };
 
   void Serve();
@@ -136,6 +168,12 @@ class DynamixelEmulator {
   // a reply with the servo's injected error; false if the request must not be executed
   bool Injected(Servo* s, std::uint8_t* error);
   Servo* Find(std::uint8_t id);
+  // absent, or silent after a reboot
+  bool Silent(const Servo& s) const;
+  // torque off, RAM items at their power-on values, silent for silent_s
+  void Restart(Servo* s, double silent_s);
+  // the line noise's draw in [0, 1)
+  double Draw();
   void Refresh(Servo* s) const;  // live items at now
   void Evaluate(const Servo& s, double t_s, double* q, double* v) const;
   void Plan(Servo* s, double t_s, double goal);
@@ -167,6 +205,10 @@ class DynamixelEmulator {
   int shorten_{0};
   int absent_after_id_{0};
   int absent_after_sync_reads_{0};
+  std::mt19937_64 noise_;
+  long corrupted_{0};
+  long lost_{0};
+  long reboots_{0};
   app::DxlPacketStream stream_{app::DxlPacketStream::Kind::kInstruction};
   app::DxlPacket request_;
   app::DxlBytes reply_;
