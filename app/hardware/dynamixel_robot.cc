@@ -302,6 +302,11 @@ Status DynamixelRobot::Read(double t_s, RobotState* state) noexcept {
     have_state_ = true;
   }
   *state = state_;
+  if (away_) {
+    // between the tries: the last state is no measurement of now
+    state->valid = false;
+    return {StatusCode::kStaleInput, kAwayDetail};
+  }
   return Status::Ok();
 }
 

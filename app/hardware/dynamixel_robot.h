@@ -39,16 +39,16 @@
 /// (below), and on a fatal error.
 ///
 /// A servo away: a state read that fails on every attempt for a reply lost or garbled on the line
-/// (timeout, CRC, malformed, wrong ID or length) is not fatal. The arm holds at once, Read returns
-/// the previous state with valid false (kStaleInput) and tries again after state_period_s, and
-/// Write sends nothing (kStaleInput). The first good read after that checks Torque Enable on all
-/// nine servos (one Sync Read): a servo that restarted meanwhile (a power blip, a Reboot — the
-/// ROBOTIS e-Manual, Protocol 2.0, Reboot (0x08): it comes back with torque off and its RAM items
-/// at their initial values) gets its RAM setup again, in the order Activate uses — goal := its
-/// present position, Profile Acceleration / Velocity, torque on — and the run goes on; warnings()
-/// names it. A servo that gives no good state for servo_lost_s of wall time is lost: fatal.
-/// Limitation: a shadow (IDs 3, 5) never answers a state read, so its restart is seen only at
-/// the check after some other servo's away period.
+/// (timeout, CRC, malformed, wrong ID or length) is not fatal. The arm holds at once; until a good
+/// read, Read returns the previous state with valid false (kStaleInput) and tries the bus again
+/// every state_period_s, and Write sends nothing (kStaleInput). The first good read after that
+/// checks Torque Enable on all nine servos (one Sync Read): a servo that restarted meanwhile (a
+/// power blip, a Reboot — the ROBOTIS e-Manual, Protocol 2.0, Reboot (0x08): it comes back with
+/// torque off and its RAM items at their initial values) gets its RAM setup again, in the order
+/// Activate uses — goal := its present position, Profile Acceleration / Velocity, torque on — and
+/// the run goes on; warnings() names it. A servo that gives no good state for servo_lost_s of wall
+/// time is lost: fatal. Limitation: a shadow (IDs 3, 5) never answers a state read, so its restart
+/// is seen only at the check after some other servo's away period.
 ///
 /// Fatal: a transaction that still fails after its retries (other than the state read above),
 /// a servo lost, a servo's hardware-error alert (only a reboot clears it: left to the operator);

@@ -425,6 +425,9 @@ TEST_F(DynamixelRobotTest, AStateReadLostOnEveryAttemptHoldsAndTheNextReadGoesOn
     EXPECT_EQ(static_cast<std::int32_t>(emulator_.Register(kPrimary[j], kDxlGoalPosition)),
               held[j]);
   }
+  // in between, the last state is not passed off as now's
+  EXPECT_EQ(robot.Read(0.515, &state).code, StatusCode::kStaleInput);
+  EXPECT_FALSE(state.valid);
   // the next read, a state period later, is good again; nothing had restarted
   EXPECT_TRUE(robot.Read(0.52, &state).ok());
   EXPECT_TRUE(state.valid);
