@@ -167,6 +167,14 @@ target_compile_definitions(integration_tests PRIVATE TELEOP_BINARY="$<TARGET_FIL
   $<$<BOOL:${TELEOP_WITH_RENDER}>:TELEOP_WITH_RENDER>)
 gtest_discover_tests(integration_tests PROPERTIES LABELS integration ENVIRONMENT "${TELEOP_TEST_ENV}"
   DISCOVERY_TIMEOUT 30)
+# soak (label soak): a minute of `teleop run --backend hardware` on a noisy emulated bus with a
+# servo restart (tests/soak/soak.sh runs it longer)
+add_executable(soak_tests soak/dynamixel_soak_test.cc)
+target_link_libraries(soak_tests PRIVATE teleop_test_support GTest::gtest_main teleop_warnings)
+add_dependencies(soak_tests teleop)
+target_compile_definitions(soak_tests PRIVATE TELEOP_BINARY="$<TARGET_FILE:teleop>")
+gtest_discover_tests(soak_tests PROPERTIES LABELS soak TIMEOUT 150
+  ENVIRONMENT "${TELEOP_TEST_ENV}" DISCOVERY_TIMEOUT 30)
 
 # the viewer (label viewer): `teleop run --view` under a private Xvfb each test starts and stops
 # (tests/support/x_display.h), driven by xdotool; serial, as the real-time figures are measured
