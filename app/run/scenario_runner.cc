@@ -1,5 +1,6 @@
 #include "app/run/scenario_runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "app/build_info.h"
 #include "app/model/source_tree.h"
 #include "app/model/urdf_chain_loader.h"
+#include "app/render/osmesa_context.h"
 #include "app/report/atomic_file.h"
 #include "app/report/csv_log_writer.h"
 #include "app/report/html_report.h"
@@ -75,9 +77,64 @@ class CreatedFolders {
   bool kept_{false};
 };
 
-void Remove(const std::string& path) {
+// The files a run writes into its folder (scenario_runner.h), relative to it: an earlier run's
+// are replaced by this run's or dropped; anything else in the folder is kept.
+bool IsRunOutput(const std::string& relative) {
+  static const std::vector<std::string> kFiles = [] {
+    std::vector<std::string> files = {"scenario.resolved.yaml", "log.csv",    "run.mcap",
+                                      "summary.json",           "video.mp4",  ReportFileName()};
+    for (const std::string& plot : PlotFileNames()) files.push_back("plots/" + plot);
+    return files;
+  }();
+  const std::string partial = ".partial";  // what a writer killed before this change left
+  return std::find(kFiles.begin(), kFiles.end(), relative) != kFiles.end() ||
+         (relative.size() > partial.size() &&
+          relative.compare(relative.size() - partial.size(), partial.size(), partial) == 0);
+}
+
+// A run replaces its whole folder: refused (before anything is written) when that folder exists
+// and holds things but none of a run's outputs, e.g. --out . or --out ~ by mistake.
+void CheckIsRunFolder(const std::string& out_dir) {
   std::error_code error;
-  fs::remove(path, error);
+  if (!fs::is_directory(out_dir, error)) return;
+  std::string other;
+  for (fs::directory_iterator it(out_dir, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (name == "plots" || IsRunOutput(name)) return;
+    if (other.empty()) other = name;
+  }
+  if (other.empty()) return;
+  throw ScenarioError(out_dir + ": not a run's folder (it holds " + other +
+                      " and none of a run's outputs); a run replaces its whole folder when it "
+                      "ends, so the output folder must be new, empty or an earlier run's");
+}
+
+// `message` with the staging folder's path replaced by the final folder's (`out_dir` as given)
+std::string NamingFinalFolder(std::string message, const std::string& staging,
+                              std::string out_dir) {
+  while (out_dir.size() > 1 && out_dir.back() == '/') out_dir.pop_back();
+  if (staging.empty()) return message;
+  for (std::size_t at = message.find(staging); at != std::string::npos;
+       at = message.find(staging, at + out_dir.size())) {
+    message.replace(at, staging.size(), out_dir);
+  }
+  return message;
+}
+
+// the run's folder by default: renders/<scenario name> in the source tree
+std::string OutDirOf(const Scenario& scenario, const RunOptions& options) {
+  return options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + scenario.name
+                                 : options.out_dir;
+}
+
+// `path` inside the folder `dir` (both resolved): its path relative to `dir`, else ""
+std::string RelativeInside(const std::string& path, const std::string& dir) {
+  std::error_code error;
+  const fs::path resolved = fs::weakly_canonical(fs::absolute(path, error), error);
+  if (error) return "";
+  const fs::path relative = resolved.lexically_relative(dir);
+  if (relative.empty() || relative == "." || *relative.begin() == "..") return "";
+  return relative.string();
 }
 
 // the text of a file the model has read already (the URDF, for /robot_description)
@@ -334,7 +391,10 @@ RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
   return report;
 }
 
-RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
+namespace {
+
+// RunScenario; *staging is set to the staging folder once it exists
+RunResult WriteRun(const Scenario& scenario, const RunOptions& options, std::string* staging) {
   RunResult result;
   if (options.render && scenario.robot.backend == RobotBackendKind::kHardware) {
     throw ScenarioError("--render: rendering needs the simulation, and robot.backend is hardware");
@@ -351,11 +411,11 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   // every file the run reads, read before anything is written
   const std::shared_ptr<const RigModel> model = RigModel::Build(scenario);
   const std::vector<std::string>& columns = model->log_columns();
-  result.out_dir =
-      options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + scenario.name : options.out_dir;
+  result.out_dir = OutDirOf(scenario, options);
   // what the run will write must fit (app/run/output_estimate.h): refused now, not after hours
   CheckOutputsFit(EstimateOutputs(scenario, options, columns.size()), result.out_dir,
                   FreeDiskBytes(result.out_dir), AvailableMemoryBytes());
+  if (options.write_outputs) CheckIsRunFolder(result.out_dir);
   // live telemetry: checked before anything is written
   std::unique_ptr<UdpTelemetry> telemetry;
   if (!options.telemetry_url.empty()) {
@@ -384,22 +444,40 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     mcap_config.writer.compression = options.mcap_compression;
   }
 
+  // The outputs go to a staging folder beside the final one, swapped in whole at the end
+  // (AtomicFolder): a run killed at any moment leaves the earlier complete folder or none, never
+  // a mix of its files and the earlier run's.
   CreatedFolders folders;
+  std::unique_ptr<AtomicFolder> folder;
+  std::string dir;  // where this run writes: the staging folder
+  if (options.write_outputs) {
+    fs::path out = fs::absolute(result.out_dir).lexically_normal();
+    if (out.filename().empty()) out = out.parent_path();
+    folders.Create(out.parent_path().string());
+    folder = std::make_unique<AtomicFolder>(result.out_dir, IsRunOutput);
+    dir = *staging = folder->staging();
+  }
   std::unique_ptr<CsvLogWriter> log;
   std::unique_ptr<RunMcap> mcap;
-  if (options.write_outputs) folders.Create(result.out_dir);
   if (options.write_outputs && options.write_log) {
-    log = std::make_unique<CsvLogWriter>(result.out_dir + "/log.csv", columns);
+    log = std::make_unique<CsvLogWriter>(dir + "/log.csv", columns);
   }
   if (write_mcap) {
-    mcap = std::make_unique<RunMcap>(result.out_dir + "/run.mcap", model->chain(), columns,
+    mcap = std::make_unique<RunMcap>(dir + "/run.mcap", model->chain(), columns,
                                      std::move(mcap_config));
   }
   std::unique_ptr<CsvLogWriter> trace;
   if (!options.trace_path.empty()) {
-    const fs::path parent = fs::path(options.trace_path).parent_path();
-    if (!parent.empty()) folders.Create(parent.string());
-    trace = std::make_unique<CsvLogWriter>(options.trace_path, TraceSink::Columns());
+    // a trace recorded into the run's folder is one of the folder's files, swapped in with them
+    const std::string inside = folder ? RelativeInside(options.trace_path, folder->path()) : "";
+    const std::string path = inside.empty() ? options.trace_path : dir + "/" + inside;
+    const fs::path parent = fs::path(path).parent_path();
+    if (!inside.empty()) {
+      CreateDirectories(parent.string());
+    } else if (!parent.empty()) {
+      folders.Create(parent.string());
+    }
+    trace = std::make_unique<CsvLogWriter>(path, TraceSink::Columns());
   }
 
   // run.mcap's compression runs beside the loop, paced or not: a paced loop must not wait for
@@ -436,7 +514,7 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
   const bool render = (options.render || scenario.render.enabled) && options.video && !options.view;
   if (render && options.write_outputs) {
     video = std::make_unique<VideoSink>(session.world(), scenario.render, scenario.duration_s,
-                                        result.out_dir + "/video.mp4",
+                                        dir + "/video.mp4",
                                         model->pipeline_config().mapping.R_BD);
     sinks.push_back(video.get());
   }
@@ -501,71 +579,67 @@ RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
     result.all_expectations_met = result.all_expectations_met && result.expectations.back().ok;
   }
 
-  // the video first: a failed encoding fails the run before anything is committed (after an
-  // interrupt it is dropped instead, and a second signal drops it unencoded)
-  bool video_written = false;
+  // the video first: a failed encoding fails the run before anything is written after it (after
+  // an interrupt it is dropped instead, and a second signal drops it unencoded)
   if (video) {
     if (result.interrupted) {
       try {
         video->Complete(abandoning());
-        video_written = !abandoning();
       } catch (const std::exception&) {
         video->Complete(true);
       }
     } else {
       video->Complete(false);
-      video_written = true;
     }
   }
 
   if (trace) trace->Commit();
   if (options.write_outputs) {
-    // run.mcap before log.csv: its writes all happen beside the loop, so a full disk is found
-    // here, while an unpaced log's is found in the loop; failing first, it commits nothing
-    if (mcap) {
-      mcap->Commit(SummaryMetadata(scenario, result));
-    } else {
-      Remove(result.out_dir + "/run.mcap");
-    }
-    if (log) {
-      log->Commit();
-    } else {
-      Remove(result.out_dir + "/log.csv");
-    }
-    WriteFileAtomically(result.out_dir + "/scenario.resolved.yaml", ResolvedYaml(scenario));
-    WriteFileAtomically(result.out_dir + "/summary.json", SummaryJson(scenario, result));
-    folders.Keep();
-    // what an earlier run left that this one does not produce
-    if (!video_written) Remove(result.out_dir + "/video.mp4");
-    bool plotted = false;
+    // every file complete in the staging folder (run.mcap first: its writes all happen beside the
+    // loop, so a full disk is found here), then the folder swapped in whole: a failure anywhere
+    // before the swap leaves the final folder as it was
+    if (mcap) mcap->Commit(SummaryMetadata(scenario, result));
+    if (log) log->Commit();
+    WriteFileAtomically(dir + "/scenario.resolved.yaml", ResolvedYaml(scenario));
+    WriteFileAtomically(dir + "/summary.json", SummaryJson(scenario, result));
     if (log && options.plots && !abandoning()) {
       try {
-        WritePlots(result.out_dir + "/log.csv", result.out_dir + "/plots",
-                   PlotSpecOf(scenario, *model), abandoning);
-        plotted = true;
+        WritePlots(dir + "/log.csv", dir + "/plots", PlotSpecOf(scenario, *model), abandoning);
       } catch (const PlotsCancelled&) {
         // a second signal: no plots for this run
+        std::error_code error;
+        if (fs::is_empty(dir + "/plots", error)) fs::remove(dir + "/plots", error);
       }
-    }
-    if (!plotted) {
-      for (const std::string& name : PlotFileNames()) Remove(result.out_dir + "/plots/" + name);
-      std::error_code error;
-      if (fs::is_empty(result.out_dir + "/plots", error)) Remove(result.out_dir + "/plots");
     }
     // the report last, of what is in the folder now (an interrupted run's too; a second signal
     // drops it as it drops the plots)
     if (options.report && !abandoning()) {
       RunReportSpec report;
-      report.run_dir = result.out_dir;
+      report.run_dir = dir;
       report.plot = PlotSpecOf(scenario, *model);
       WriteRunReport(report);
-    } else {
-      Remove(result.out_dir + "/" + ReportFileName());
     }
-  } else {
-    folders.Keep();
+    folder->Commit();
   }
+  folders.Keep();
   return result;
+}
+
+}  // namespace
+
+RunResult RunScenario(const Scenario& scenario, const RunOptions& options) {
+  // the writers name the files they write, in the staging folder: the errors name them in the
+  // final folder, where the user looks
+  std::string staging;
+  try {
+    return WriteRun(scenario, options, &staging);
+  } catch (const OutputError& e) {
+    if (staging.empty()) throw;
+    throw OutputError(NamingFinalFolder(e.what(), staging, OutDirOf(scenario, options)));
+  } catch (const RenderError& e) {
+    if (staging.empty()) throw;
+    throw RenderError(NamingFinalFolder(e.what(), staging, OutDirOf(scenario, options)));
+  }
 }
 
 namespace {

@@ -11,6 +11,7 @@
 
 #include "app/io/time_series_csv.h"
 #include "app/model/source_tree.h"
+#include "app/report/atomic_file.h"
 #include "app/run/realtime_priority.h"
 #include "app/run/rig_model.h"
 #include "app/run/scenario_runner.h"
@@ -49,6 +50,11 @@ TEST(LiveRun, AnEndlessRunEndsWhenStoppedAsAnInterruptedOne) {
   EXPECT_TRUE(report.interrupted);
 }
 
+std::string StagedLog(const std::string& out) {
+  const std::vector<std::string> staging = StagingFolders(out);
+  return staging.empty() ? out + "/no staging folder" : staging.front() + "/log.csv.partial";
+}
+
 TEST(LiveRun, ASignalEndsAnEndlessRunWithItsOutputsComplete) {
   Scenario scenario = Shipped("box_press", {"duration_s=.inf"});
   const std::string out = ::testing::TempDir() + "/live_run_signal";
@@ -64,7 +70,8 @@ TEST(LiveRun, ASignalEndsAnEndlessRunWithItsOutputsComplete) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     std::error_code error;
     while (std::chrono::steady_clock::now() < deadline &&
-           !(std::filesystem::file_size(out + "/log.csv.partial", error) > 100000 && !error)) {
+           // the log in the run's staging folder (app/report/atomic_file.h, AtomicFolder)
+           !(std::filesystem::file_size(StagedLog(out), error) > 100000 && !error)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     interrupts = 1;

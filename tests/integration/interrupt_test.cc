@@ -16,6 +16,7 @@
 
 #include "app/io/time_series_csv.h"
 #include "app/model/source_tree.h"
+#include "app/report/atomic_file.h"
 #include "tests/support/child_teleop.h"
 #include "tests/support/dynamixel_emulator.h"
 #include "tests/support/temp_file.h"
@@ -31,12 +32,18 @@ pid_t Spawn(const std::vector<std::string>& args, const std::string& dir) {
   return testing::SpawnTeleop(args, dir);
 }
 
+// `name` in the run's staging folder beside `out_dir` (app/report/atomic_file.h, AtomicFolder)
+std::string Staged(const std::string& out_dir, const std::string& name) {
+  const std::vector<std::string> staging = StagingFolders(out_dir);
+  return staging.empty() ? out_dir + "/no staging folder" : staging.back() + "/" + name;
+}
+
 // waits until the run's log has grown past `bytes` (the loop is running)
 bool WaitForLog(const std::string& out_dir, std::uintmax_t bytes) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   std::error_code error;
   while (std::chrono::steady_clock::now() < deadline) {
-    if (fs::file_size(out_dir + "/log.csv.partial", error) > bytes && !error) return true;
+    if (fs::file_size(Staged(out_dir, "log.csv.partial"), error) > bytes && !error) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   return false;
@@ -108,11 +115,11 @@ TEST(InterruptTest, AnEarlierResultStaysUntilTheNewOneIsCommitted) {
   ASSERT_TRUE(WaitForLog(out, 8000000));
   kill(pid, SIGTERM);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!fs::exists(out + "/plots/force.png.partial") &&
+  while (!fs::exists(Staged(out, "plots/force.png.partial")) &&
          std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  EXPECT_TRUE(fs::exists(out + "/plots/force.png.partial"));
+  EXPECT_TRUE(fs::exists(Staged(out, "plots/force.png.partial")));
   kill(pid, SIGTERM);
   EXPECT_EQ(WaitForExit(pid), 130) << ReadWholeFile(dir + "/stderr");
   ExpectAnInterruptedResult(out, 600.0);
