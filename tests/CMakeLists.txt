@@ -151,6 +151,7 @@ gtest_discover_tests(touch_tests PROPERTIES LABELS unit ENVIRONMENT "${TELEOP_TE
 # integration: the shipped scenarios run headless, judged on summary and log
 add_executable(integration_tests
   integration/baseline_test.cc
+  integration/crash_safety_test.cc
   integration/interrupt_test.cc
   integration/run_outcome_test.cc
   integration/resource_bounds_test.cc
