@@ -183,6 +183,11 @@ AtomicFolder::AtomicFolder(const std::string& path, ReplacedEntries replaced)
     : replaced_(std::move(replaced)) {
   const fs::path final_path = FinalPathOf(path);
   path_ = final_path.string();
+  // RENAME_EXCHANGE swaps a file as readily as a folder: a file there is never replaced
+  std::error_code error;
+  if (fs::exists(fs::symlink_status(final_path, error)) && !fs::is_directory(final_path, error)) {
+    throw OutputError(path + ": cannot create directory (a file of that name exists)");
+  }
   RemoveDeadStagingFolders(final_path);
   const std::string prefix = (final_path.parent_path() / StagingNamePrefix(final_path)).string();
   std::random_device random;
@@ -227,6 +232,10 @@ AtomicFolder::~AtomicFolder() {
 void AtomicFolder::Commit() {
   std::error_code error;
   const fs::file_status final_status = fs::symlink_status(path_, error);
+  if (fs::exists(final_status) && !fs::is_directory(final_status)) {
+    throw OutputError(path_ + ": cannot move the new folder into place (a file of that name "
+                      "exists)");
+  }
   if (fs::is_directory(final_status)) {
     CarryOver(path_, staging_, "", replaced_);
     if (chmod(staging_.c_str(), static_cast<mode_t>(final_status.permissions())) != 0) {

@@ -9,10 +9,13 @@
 ///   <out>/video.mp4                with rendering: H.264 at render.fps of simulated time
 ///   <out>/plots/*.png              tracking, tracking error, forces, joints (unless plots off)
 ///   <out>/report.html              the page of all of it (app/report/html_report.h), last
-/// Each file is written under a temporary name and renamed when complete. An earlier run's files
-/// in the same directory stay until this run's are committed; then the earlier outputs this run
-/// does not produce are removed. A run that fails leaves the directory as it found it (and
-/// removes a directory it created).
+/// The folder is replaced whole (AtomicFolder, app/report/atomic_file.h): every file is written
+/// into a staging folder beside <out> and, once all are complete, the staging folder is swapped
+/// with <out> in one step, so a run that fails or is killed at any moment leaves <out> as the
+/// earlier run's complete folder or this run's (never a mix, never a partial file under a final
+/// name). What else <out> holds (not a run's output) is carried over; a non-empty <out> holding
+/// none of a run's outputs is refused (ScenarioError) before anything is written. A run that fails
+/// removes the parent folders it created.
 ///
 /// The run: RigModel::Build (every file read), one Session over it, then the tick loop: read the
 /// stylus, read the arm, TeleopPipeline::Step, write the command to the arm and the force to the

@@ -94,9 +94,11 @@ std::vector<std::string> ExpectedFiles(const RunConfig& c) {
 }
 
 // "" when `dir` holds the complete outputs of a run of `c`, else what is wrong
-std::string WhyNotComplete(const std::string& dir, const RunConfig& c) {
+std::string WhyNotComplete(const std::string& dir, const RunConfig& c,
+                           const std::string& also = "") {
   const Contents contents = ContentsOf(dir);
   std::vector<std::string> expected = ExpectedFiles(c);
+  if (!also.empty()) expected.push_back(also);
   if (contents.size() != expected.size()) {
     return "holds " + std::to_string(contents.size()) + " files, expected " +
            std::to_string(expected.size());
@@ -358,6 +360,75 @@ TEST(CrashSafety, SigkillAtRandomMomentsLeavesTheEarlierRunOrTheNewOneWhole) {
   std::printf("  gnuplot or ffmpeg processes outliving their killed run: %zu\n", orphans);
   EXPECT_EQ(partial_under_final_name, 0);
   EXPECT_EQ(outcomes.count("MIXED"), 0u);
+}
+
+// A study's run is a run's folder too: its worker process (a fork of `teleop sweep`) is killed
+// at a random moment; runs/<id>/ is then the earlier run or the new one, whole, and the launcher
+// records the kill in result.json beside it
+TEST(CrashSafety, AKilledStudyRunLeavesItsEarlierFolderOrTheNewOneWhole) {
+  const std::string dir = testing::TestTempDir();
+  const std::string root = dir + "/study";
+  const std::string run = root + "/runs/0000";
+  fs::remove_all(root);
+  const auto args = [&](double duration_s) {
+    return std::vector<std::string>{"sweep",  SourceTreeRoot() + "/scenarios/free_motion.yaml",
+                                    "--keep", "all",
+                                    "--out",  root,
+                                    "--quiet", "--set",
+                                    "duration_s=" + std::to_string(duration_s)};
+  };
+  const auto start = Clock::now();
+  ASSERT_EQ(testing::RunTeleopBinary(args(kDuration_s), dir + "/child").code, 0);
+  const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  RunConfig previous{false, kDuration_s};
+  ASSERT_EQ(WhyNotComplete(run, previous, "result.json"), "");
+  const unsigned seed = std::random_device()();
+  std::printf("crash safety of a study's run: seed %u\n", seed);
+  std::mt19937 random(seed);
+  std::map<std::string, int> outcomes;
+  for (int i = 0; i < EnvInt("TELEOP_CRASH_STUDY_KILLS", 8); ++i) {
+    Contents earlier = ContentsOf(run);
+    earlier.erase("result.json");
+    const RunConfig config{false, kDuration_s + 0.002 * (i + 1)};
+    const pid_t launcher = testing::SpawnTeleop(args(config.duration_s), dir + "/child");
+    const double delay_s = std::uniform_real_distribution<double>(0.1, wall_s)(random);
+    const auto begun = Clock::now();
+    std::this_thread::sleep_until(begun + std::chrono::duration<double>(delay_s));
+    std::vector<pid_t> orphans;
+    for (const pid_t w : ChildrenOf(launcher)) {
+      const std::vector<pid_t> children = ChildrenOf(w);
+      orphans.insert(orphans.end(), children.begin(), children.end());
+      kill(w, SIGKILL);
+    }
+    const int code = testing::WaitForExit(launcher);
+    WaitUntilGone(orphans);
+    Contents after = ContentsOf(run);
+    const std::string result = ReadWholeFile(run + "/result.json");
+    after.erase("result.json");
+    for (const auto& [name, hash] : after) {
+      EXPECT_EQ(name.find(".partial"), std::string::npos) << name;
+    }
+    std::string outcome;
+    if (after == earlier) {
+      outcome = "previous kept";
+    } else {
+      EXPECT_EQ(WhyNotComplete(run, config, "result.json"), "") << "kill " << i;
+      outcome = "new complete";
+      previous = config;
+    }
+    if (code == 3) {
+      // the worker was killed: recorded so (a run that had ended first is exit 0)
+      EXPECT_NE(result.find("\"status\": \"error\""), std::string::npos) << result;
+      EXPECT_NE(result.find("signal 9"), std::string::npos) << result;
+    } else {
+      EXPECT_EQ(code, 0) << ReadWholeFile(dir + "/child/stderr");
+      outcome = "ended before the kill";
+    }
+    ++outcomes[outcome];
+  }
+  std::printf("crash safety of a study's run:");
+  for (const auto& [outcome, n] : outcomes) std::printf(" %d %s;", n, outcome.c_str());
+  std::printf("\n");
 }
 
 std::vector<std::string> Names(const std::vector<std::string>& paths) {
