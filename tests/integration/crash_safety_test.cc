@@ -1,7 +1,8 @@
 // Crash safety of a run's outputs: a child `teleop run` (the built binary) is killed with SIGKILL
 // (no destructor, no signal handler runs) after a random delay spread over its whole duration, so
 // that kills land while it loads, simulates, encodes the video, commits run.mcap and log.csv,
-// plots, writes the report and swaps its folder in. Before each kill the output folder holds a
+// plots, writes the report and swaps its folder in (most at a uniform random moment of the run,
+// some just after a short phase's file appears, which uniform moments rarely hit). Before each kill the output folder holds a
 // complete earlier run; after it, the folder must be exactly that earlier run (every file's bytes)
 // or a complete new one (or absent), with no partial file under a final name
 // (app/report/atomic_file.h, AtomicFolder). The seed is printed; TELEOP_CRASH_SEED=N repeats a
@@ -246,14 +247,16 @@ TEST(CrashSafety, SigkillAtRandomMomentsLeavesTheEarlierRunOrTheNewOneWhole) {
     // every tenth run records a video, when this build renders; each run's duration differs, so
     // its summary tells it from the earlier one
     RunConfig config{wall_s.count(true) > 0 && i % 10 == 9, kDuration_s + 0.002 * (i + 1)};
-    // most kills at a uniform random moment of the run; every fifth a random 0-2 ms after a file
-    // of a short phase appears (uniform moments rarely land in those)
+    // most kills at a uniform random moment of the run; every fifth a random 0-0.5 ms after a
+    // file of a short phase appears (uniform moments rarely land in those)
     const double delay_s =
         std::uniform_real_distribution<double>(0.0, wall_s[config.video])(random);
     const char* const kMarkers[] = {"log.csv", "summary.json", "report.html.partial",
                                     "report.html", ""};
-    const std::string marker = i % 5 == 2 ? kMarkers[(i / 5) % 5] : "-";
-    const double after_marker_s = std::uniform_real_distribution<double>(0.0, 0.002)(random);
+    std::string marker = i % 5 == 2 ? kMarkers[(i / 5) % 5] : "-";
+    // every other video run: while ffmpeg finishes the video (the run waits for it)
+    if (config.video && i % 20 == 19) marker = "@encoding";
+    const double after_marker_s = std::uniform_real_distribution<double>(0.0, 0.0005)(random);
     const std::uint64_t earlier_summary = earlier.at("summary.json");
     const auto start = Clock::now();
     const pid_t pid = testing::SpawnTeleop(Args(out, config), dir + "/child");
@@ -267,6 +270,9 @@ TEST(CrashSafety, SigkillAtRandomMomentsLeavesTheEarlierRunOrTheNewOneWhole) {
         bool there = false;
         if (marker.empty()) {
           there = Fnv1a(ReadWholeFile(out + "/summary.json")) != earlier_summary;
+        } else if (marker == "@encoding") {
+          there = ReadWholeFile("/proc/" + std::to_string(pid) + "/wchan").find("do_wait") !=
+                  std::string::npos;
         } else {
           for (const std::string& s : StagingFolders(out)) {
             there = there || (s.find("-" + std::to_string(pid) + "-") != std::string::npos &&
@@ -278,7 +284,8 @@ TEST(CrashSafety, SigkillAtRandomMomentsLeavesTheEarlierRunOrTheNewOneWhole) {
       return seen && Clock::now() - *seen >= std::chrono::duration<double>(after_marker_s);
     };
     while (!(ended = waitpid(pid, &status, WNOHANG) == pid) && !due()) {
-      std::this_thread::sleep_for(std::chrono::microseconds(marker == "-" ? 500 : 100));
+      // (a marker is looked for without pause: its phase may last a millisecond)
+      if (marker == "-") std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
     if (ended) {
       // the machine is faster than it was: the kills are spread over the shorter run from now on
