@@ -130,8 +130,8 @@ void CarryOver(const fs::path& from, const fs::path& to, const std::string& rela
       if (created && fs::is_empty(target, error)) fs::remove(target, error);
     } else if (linkat(AT_FDCWD, it->path().c_str(), AT_FDCWD, target.c_str(), 0) != 0 &&
                errno != EEXIST) {
-      throw OutputError((from / entry).string() + ": cannot keep it in the new folder (" +
-                        Errno() + ")");
+      throw OutputError((from / entry).string() + ": cannot keep it in the new folder (" + Errno() +
+                        ")");
     }
   }
   if (error) {
@@ -233,7 +233,8 @@ void AtomicFolder::Commit() {
   std::error_code error;
   const fs::file_status final_status = fs::symlink_status(path_, error);
   if (fs::exists(final_status) && !fs::is_directory(final_status)) {
-    throw OutputError(path_ + ": cannot move the new folder into place (a file of that name "
+    throw OutputError(path_ +
+                      ": cannot move the new folder into place (a file of that name "
                       "exists)");
   }
   if (fs::is_directory(final_status)) {
@@ -288,8 +289,7 @@ std::vector<std::string> StagingFolders(const std::string& path) {
   for (fs::directory_iterator it(final_path.parent_path(), error), end; !error && it != end;
        it.increment(error)) {
     const std::string name = it->path().filename().string();
-    if (name.rfind(prefix, 0) == 0 && !EndsWith(name, kLockSuffix) &&
-        !EndsWith(name, kOldSuffix)) {
+    if (name.rfind(prefix, 0) == 0 && !EndsWith(name, kLockSuffix) && !EndsWith(name, kOldSuffix)) {
       folders.push_back(it->path().string());
     }
   }

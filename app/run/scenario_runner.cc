@@ -81,8 +81,8 @@ class CreatedFolders {
 // are replaced by this run's or dropped; anything else in the folder is kept.
 bool IsRunOutput(const std::string& relative) {
   static const std::vector<std::string> kFiles = [] {
-    std::vector<std::string> files = {"scenario.resolved.yaml", "log.csv",    "run.mcap",
-                                      "summary.json",           "video.mp4",  ReportFileName()};
+    std::vector<std::string> files = {"scenario.resolved.yaml", "log.csv",   "run.mcap",
+                                      "summary.json",           "video.mp4", ReportFileName()};
     for (const std::string& plot : PlotFileNames()) files.push_back("plots/" + plot);
     return files;
   }();
@@ -123,8 +123,7 @@ std::string NamingFinalFolder(std::string message, const std::string& staging,
 
 // the run's folder by default: renders/<scenario name> in the source tree
 std::string OutDirOf(const Scenario& scenario, const RunOptions& options) {
-  return options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + scenario.name
-                                 : options.out_dir;
+  return options.out_dir.empty() ? SourceTreeRoot() + "/renders/" + scenario.name : options.out_dir;
 }
 
 // `path` inside the folder `dir` (both resolved): its path relative to `dir`, else ""
@@ -514,8 +513,7 @@ RunResult WriteRun(const Scenario& scenario, const RunOptions& options, std::str
   const bool render = (options.render || scenario.render.enabled) && options.video && !options.view;
   if (render && options.write_outputs) {
     video = std::make_unique<VideoSink>(session.world(), scenario.render, scenario.duration_s,
-                                        dir + "/video.mp4",
-                                        model->pipeline_config().mapping.R_BD);
+                                        dir + "/video.mp4", model->pipeline_config().mapping.R_BD);
     sinks.push_back(video.get());
   }
   sinks.push_back(&device);

@@ -2,13 +2,13 @@
 // (no destructor, no signal handler runs) after a random delay spread over its whole duration, so
 // that kills land while it loads, simulates, encodes the video, commits run.mcap and log.csv,
 // plots, writes the report and swaps its folder in (most at a uniform random moment of the run,
-// some just after a short phase's file appears, which uniform moments rarely hit). Before each kill the output folder holds a
-// complete earlier run; after it, the folder must be exactly that earlier run (every file's bytes)
-// or a complete new one (or absent), with no partial file under a final name
-// (app/report/atomic_file.h, AtomicFolder). The seed is printed; TELEOP_CRASH_SEED=N repeats a
+// some just after a short phase's file appears, which uniform moments rarely hit). Before each kill
+// the output folder holds a complete earlier run; after it, the folder must be exactly that earlier
+// run (every file's bytes) or a complete new one (or absent), with no partial file under a final
+// name (app/report/atomic_file.h, AtomicFolder). The seed is printed; TELEOP_CRASH_SEED=N repeats a
 // sequence, TELEOP_CRASH_KILLS=N changes the number of kills (50).
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/wait.h>
@@ -74,21 +74,25 @@ struct RunConfig {
 };
 
 std::vector<std::string> Args(const std::string& out, const RunConfig& c) {
-  std::vector<std::string> args = {"run",     SourceTreeRoot() + "/scenarios/free_motion.yaml",
-                                   "--out",   out,
-                                   "--quiet", "--set",
-                                   "duration_s=" + std::to_string(c.duration_s)};
+  std::vector<std::string> args = {
+      "run",   SourceTreeRoot() + "/scenarios/free_motion.yaml", "--out", out, "--quiet",
+      "--set", "duration_s=" + std::to_string(c.duration_s)};
   if (c.video) {
-    args.insert(args.end(), {"--render", "--set", "render.width=320", "--set", "render.height=240"});
+    args.insert(args.end(),
+                {"--render", "--set", "render.width=320", "--set", "render.height=240"});
   }
   return args;
 }
 
 std::vector<std::string> ExpectedFiles(const RunConfig& c) {
-  std::vector<std::string> files = {"scenario.resolved.yaml", "log.csv",
-                                    "run.mcap",               "summary.json",
-                                    "report.html",            "plots/force.png",
-                                    "plots/joints.png",       "plots/tracking.png",
+  std::vector<std::string> files = {"scenario.resolved.yaml",
+                                    "log.csv",
+                                    "run.mcap",
+                                    "summary.json",
+                                    "report.html",
+                                    "plots/force.png",
+                                    "plots/joints.png",
+                                    "plots/tracking.png",
                                     "plots/tracking_error.png"};
   if (c.video) files.push_back("video.mp4");
   return files;
@@ -251,8 +255,8 @@ TEST(CrashSafety, SigkillAtRandomMomentsLeavesTheEarlierRunOrTheNewOneWhole) {
     // file of a short phase appears (uniform moments rarely land in those)
     const double delay_s =
         std::uniform_real_distribution<double>(0.0, wall_s[config.video])(random);
-    const char* const kMarkers[] = {"log.csv", "summary.json", "report.html.partial",
-                                    "report.html", ""};
+    const char* const kMarkers[] = {"log.csv", "summary.json", "report.html.partial", "report.html",
+                                    ""};
     std::string marker = i % 5 == 2 ? kMarkers[(i / 5) % 5] : "-";
     // every other video run: while ffmpeg finishes the video (the run waits for it)
     if (config.video && i % 20 == 19) marker = "@encoding";
@@ -292,7 +296,8 @@ TEST(CrashSafety, SigkillAtRandomMomentsLeavesTheEarlierRunOrTheNewOneWhole) {
       if (marker == "-") {
         wall_s[config.video] = std::chrono::duration<double>(Clock::now() - start).count();
       }
-      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ReadWholeFile(dir + "/child/stderr");
+      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+          << ReadWholeFile(dir + "/child/stderr");
       ASSERT_EQ(WhyNotComplete(out, config), "");
       previous = config;
       ++ended_before_the_kill;
@@ -378,10 +383,14 @@ TEST(CrashSafety, AKilledStudyRunLeavesItsEarlierFolderOrTheNewOneWhole) {
   const std::string run = root + "/runs/0000";
   fs::remove_all(root);
   const auto args = [&](double duration_s) {
-    return std::vector<std::string>{"sweep",  SourceTreeRoot() + "/scenarios/free_motion.yaml",
-                                    "--keep", "all",
-                                    "--out",  root,
-                                    "--quiet", "--set",
+    return std::vector<std::string>{"sweep",
+                                    SourceTreeRoot() + "/scenarios/free_motion.yaml",
+                                    "--keep",
+                                    "all",
+                                    "--out",
+                                    root,
+                                    "--quiet",
+                                    "--set",
                                     "duration_s=" + std::to_string(duration_s)};
   };
   const auto start = Clock::now();
@@ -478,7 +487,9 @@ TEST(CrashSafety, AtomicFolderRemovesOnlyWhatDeadOwnersLeft) {
   EXPECT_EQ(ReadWholeFile(out + "/notes.txt"), "mine\n");
   EXPECT_EQ(Names(StagingFolders(out)), Names({live}));
   close(held);
-  { AtomicFolder next(out, [](const std::string&) { return false; }); }  // not committed
+  {
+    AtomicFolder next(out, [](const std::string&) { return false; });
+  }  // not committed
   EXPECT_TRUE(StagingFolders(out).empty());
   EXPECT_EQ(ReadWholeFile(out + "/summary.json"), "{}\n");
 }
@@ -489,10 +500,10 @@ TEST(CrashSafety, ARunRefusesAFolderThatIsNotARunsFolder) {
   fs::remove_all(dir + "/mine");
   fs::create_directories(dir + "/mine");
   std::ofstream(dir + "/mine/thesis.tex") << "\\begin{document}\n";
-  const testing::ChildResult r = testing::RunTeleopBinary(
-      {"run", SourceTreeRoot() + "/scenarios/free_motion.yaml", "--out", dir + "/mine", "--quiet",
-       "--set", "duration_s=0.05"},
-      dir + "/child");
+  const testing::ChildResult r =
+      testing::RunTeleopBinary({"run", SourceTreeRoot() + "/scenarios/free_motion.yaml", "--out",
+                                dir + "/mine", "--quiet", "--set", "duration_s=0.05"},
+                               dir + "/child");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find(dir + "/mine: not a run's folder (it holds thesis.tex"), std::string::npos)
       << r.err;
