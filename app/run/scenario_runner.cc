@@ -86,7 +86,7 @@ bool IsRunOutput(const std::string& relative) {
     for (const std::string& plot : PlotFileNames()) files.push_back("plots/" + plot);
     return files;
   }();
-  const std::string partial = ".partial";  // what a writer killed before this change left
+  const std::string partial = ".partial";  // what a writer killed outright left (AtomicFile)
   return std::find(kFiles.begin(), kFiles.end(), relative) != kFiles.end() ||
          (relative.size() > partial.size() &&
           relative.compare(relative.size() - partial.size(), partial.size(), partial) == 0);
