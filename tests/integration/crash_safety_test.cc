@@ -315,10 +315,16 @@ TEST(CrashSafety, SigkillAtRandomMomentsLeavesTheEarlierRunOrTheNewOneWhole) {
       --i;
       continue;
     }
-    // what the killed run had started goes on alone (a gnuplot finishing its PNG, an ffmpeg its
-    // video, into the staging folder): the folder is judged once they are done too
+    // what the killed run had started (a gnuplot drawing a PNG, an ffmpeg the video) goes on
+    // alone into the staging folder: every fourth kill lets it finish and judges the folder once
+    // it is done too; the others kill it as well (as the OOM killer or a Slurm job's end kills
+    // the whole group), which keeps the test short
+    if (i % 4 == 0) {
+      orphans += children.size();
+    } else {
+      for (const pid_t child : children) kill(child, SIGKILL);
+    }
     WaitUntilGone(children);
-    orphans += children.size();
 
     // the staging folder the killed process left, if any
     std::string staging;
@@ -369,7 +375,8 @@ TEST(CrashSafety, SigkillAtRandomMomentsLeavesTheEarlierRunOrTheNewOneWhole) {
   for (const auto& [outcome, n] : outcomes) std::printf("    %3d  %s\n", n, outcome.c_str());
   std::printf("  partial files under a final name: %d\n", partial_under_final_name);
   std::printf("  runs that ended before their kill (not counted): %d\n", ended_before_the_kill);
-  std::printf("  gnuplot or ffmpeg processes outliving their killed run: %zu\n", orphans);
+  std::printf("  gnuplot or ffmpeg processes left to finish alone after their run's kill: %zu\n",
+              orphans);
   EXPECT_EQ(partial_under_final_name, 0);
   EXPECT_EQ(outcomes.count("MIXED"), 0u);
 }
