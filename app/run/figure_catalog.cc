@@ -35,6 +35,37 @@ void AddFigureNames(const std::vector<std::string>& names, std::vector<std::stri
   AddGrouped(names, into);
 }
 
+// the names of the figures each sink reports, defined here (not beside the sinks, which need
+// MuJoCo) so that the catalog links without the simulator: the loaders use it, and so do their
+// fuzz targets (tests/fuzz/CMakeLists.txt)
+const std::vector<std::string>& ClockSink::FigureNames() {
+  static const std::vector<std::string> names = {"ticks", "wall_s", "real_time_factor"};
+  return names;
+}
+
+const std::vector<std::string>& TelemetrySink::FigureNames() {
+  static const std::vector<std::string> names = {"telemetry.sent", "telemetry.dropped"};
+  return names;
+}
+
+const std::vector<std::string>& VideoSink::FigureNames() {
+  static const std::vector<std::string> names = {"render.frames", "render.fps"};
+  return names;
+}
+
+const std::vector<std::string>& ViewerSink::FigureNames() {
+  static const std::vector<std::string> names = {"viewer.frames", "viewer.fps", "viewer.paused_s"};
+  return names;
+}
+
+const std::vector<std::string>& Session::DeviceFigureNames() {
+  static const std::vector<std::string> names = {
+      "udp.received",    "udp.accepted",   "udp.malformed",      "udp.out_of_order",
+      "udp.stale",       "udp.empty",      "udp.receive_errors", "udp.forces_sent",
+      "udp.send_errors", "pacer.overruns", "pacer.realtime"};
+  return names;
+}
+
 const std::vector<std::string>& FigureCatalog() {
   static const std::vector<std::string> catalog = [] {
     std::vector<std::string> names;

@@ -167,14 +167,6 @@ void Session::Stop(double t_s) noexcept {
   if (robot_) robot_->Deactivate();
 }
 
-const std::vector<std::string>& Session::DeviceFigureNames() {
-  static const std::vector<std::string> names = {
-      "udp.received",    "udp.accepted",  "udp.malformed",      "udp.out_of_order",
-      "udp.stale",       "udp.empty",     "udp.receive_errors", "udp.forces_sent",
-      "udp.send_errors", "pacer.overruns", "pacer.realtime"};
-  return names;
-}
-
 Figures Session::DeviceFigures() const {
   Figures figures;
   const std::vector<std::string>& names = DeviceFigureNames();

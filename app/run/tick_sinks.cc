@@ -46,11 +46,6 @@ void ClockSink::OnTick(const TickView& tick) {
   simulated_s_ = tick.t_s + tick.dt_s;
 }
 
-const std::vector<std::string>& ClockSink::FigureNames() {
-  static const std::vector<std::string> names = {"ticks", "wall_s", "real_time_factor"};
-  return names;
-}
-
 void ClockSink::Finish(RunReport* report) {
   const double wall_s = std::chrono::duration<double>(Clock::now() - start_).count();
   Append(Named(FigureNames(),
@@ -175,11 +170,6 @@ void TelemetrySink::OnTick(const TickView& tick) {
   telemetry_->Send(sent_.data());
 }
 
-const std::vector<std::string>& TelemetrySink::FigureNames() {
-  static const std::vector<std::string> names = {"telemetry.sent", "telemetry.dropped"};
-  return names;
-}
-
 void TelemetrySink::Finish(RunReport* report) {
   Append(Named(FigureNames(), {static_cast<double>(telemetry_->sent()),
                                static_cast<double>(telemetry_->dropped())}),
@@ -224,11 +214,6 @@ void VideoSink::OnTick(const TickView& tick) {
   decorations_.feedback_n = tick.out->f_D.norm();
   decorations_.f_feedback_B = R_BD_ * tick.out->f_D;
   video_->Update(t, decorations_);
-}
-
-const std::vector<std::string>& VideoSink::FigureNames() {
-  static const std::vector<std::string> names = {"render.frames", "render.fps"};
-  return names;
 }
 
 void VideoSink::Finish(RunReport* report) {
@@ -361,12 +346,6 @@ void ViewerSink::OnTick(const TickView& tick) {
     window_start_t_s_ = t;
   }
   live_->frames.Publish(frame_);
-}
-
-const std::vector<std::string>& ViewerSink::FigureNames() {
-  static const std::vector<std::string> names = {"viewer.frames", "viewer.fps",
-                                                 "viewer.paused_s"};
-  return names;
 }
 
 void ViewerSink::Finish(RunReport* report) {
