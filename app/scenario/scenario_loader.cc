@@ -455,14 +455,27 @@ void ReadExpectationEntries(const YAML::Node& node, const std::string& prefix,
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
       outer.Fail(key.c_str(), "unknown summary figure (expected one of: " + list + ")");
     }
-    Expectation e;
-    e.metric = metric;
     YamlReader bounds(bounds_node, file, prefix + "." + key, overridden);
+    // the same figure written twice, dotted and as groups: a --set of a bound (expect.a.b.max=1
+    // makes groups) changes the file's entry; the file itself must name each figure once
+    const auto same = std::find_if(s->expect.begin(), s->expect.end(),
+                                   [&](const Expectation& x) { return x.metric == metric; });
+    if (same != s->expect.end() && !bounds.Origin("min").overridden &&
+        !bounds.Origin("max").overridden) {
+      outer.Fail(key.c_str(), "the figure " + metric +
+                                  " is given twice (once as a dotted name, once as groups); "
+                                  "expected each figure once");
+    }
+    Expectation e = same != s->expect.end() ? *same : Expectation{metric};
     bounds.Number("min", &e.min);
     bounds.Number("max", &e.max);
     bounds.RejectUnknownKeys();
     if (e.min > e.max) outer.Fail(key.c_str(), "min is above max");
-    s->expect.push_back(e);
+    if (same != s->expect.end()) {
+      *same = e;
+    } else {
+      s->expect.push_back(e);
+    }
   }
 }
 
@@ -608,7 +621,8 @@ ScenarioError KeyError(const Scenario& scenario, const std::string& key,
 
 std::string ReadScenarioFile(const std::string& path) {
   std::ifstream in(path);
-  if (!in || std::filesystem::is_directory(path)) {
+  std::error_code ec;  // a name too long for the file system cannot be opened either
+  if (!in || std::filesystem::is_directory(path, ec)) {
     throw ScenarioError(path + ": cannot open the scenario file");
   }
   std::stringstream buffer;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
@@ -70,7 +71,13 @@ KeyOrigin YamlReader::OriginOf(const YAML::Node& node, const std::string& dotted
     if (dotted == o->key || dotted.rfind(o->key + ".", 0) == 0) return {o->prefix, true};
   }
   const YAML::Mark mark = node.Mark();
-  if (mark.line < 0) return {file_ + ": ", false};
+  if (mark.line < 0) {
+    // no position: a section an override made on the way to its key (--set a.b.c=1 makes a.b)
+    for (auto o = overridden_.rbegin(); o != overridden_.rend(); ++o) {
+      if (o->key.rfind(dotted + ".", 0) == 0) return {o->prefix, true};
+    }
+    return {file_ + ": ", false};
+  }
   return {
       file_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) + ": ",
       false};
@@ -196,8 +203,13 @@ void YamlReader::File(const char* key, std::string* value) {
   if (resolved.is_relative()) resolved = std::filesystem::path(file_).parent_path() / resolved;
   // absolute: the resolved scenario (and every message) must not depend on the working directory
   resolved = std::filesystem::absolute(resolved).lexically_normal();
-  if (!std::filesystem::is_regular_file(resolved)) {
-    Fail(key, "expected an existing file, no such file '" + resolved.string() + "'");
+  std::error_code ec;  // a name too long for the file system is a bad path, not a throw
+  if (!std::filesystem::is_regular_file(resolved, ec)) {
+    // "no such file" sets ec too; anything else (ENAMETOOLONG, EACCES) is said as it is
+    const bool missing = !ec || ec == std::errc::no_such_file_or_directory;
+    Fail(key, !missing ? "expected an existing file, '" + resolved.string() +
+                             "' cannot be checked (" + ec.message() + ")"
+                       : "expected an existing file, no such file '" + resolved.string() + "'");
   }
   *value = resolved.string();
 }
@@ -321,21 +333,90 @@ void YamlWriter::Section(const char* key, const std::function<void(YamlWriter&)>
 
 namespace {
 
+// The first control character (a byte below 0x20, or 0x7F) of `s`, or npos. A key may not hold
+// one: the readers name keys as C strings (a NUL would cut the name) and messages print them.
+std::size_t ControlCharacter(const std::string& s) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c == 0x7F) return i;
+  }
+  return std::string::npos;
+}
+
+// `s` with every control character written as \xNN, for a message
+std::string Printable(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7F) {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02X", u);
+      out += hex;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string ControlCharacterMessage(const std::string& key) {
+  char hex[8];
+  std::snprintf(hex, sizeof(hex), "0x%02X", static_cast<unsigned char>(key[ControlCharacter(key)]));
+  return "the key '" + Printable(key) + "' holds the control character " + hex +
+         "; expected a plain key";
+}
+
+// Rejects `text` if its flow collections nest deeper than kMaxYamlNesting, at the bracket that
+// goes too deep: yaml-cpp 0.7 parses them recursively and overflows the stack a few ten thousand
+// levels down, long after the parse has become slow. Every '[' and '{' not yet closed counts,
+// brackets in strings and comments too (no file of ours comes near the limit either way).
+// Returns "line:column" of that bracket, or "" if the nesting is within the limit.
+std::string TooDeep(const std::string& text) {
+  int depth = 0, line = 1, column = 0;
+  for (const char c : text) {
+    ++column;
+    if (c == '\n') {
+      ++line;
+      column = 0;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxYamlNesting) return std::to_string(line) + ":" + std::to_string(column);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return "";
+}
+
+std::string TooDeepMessage() {
+  return "lists and maps nested more than " + std::to_string(kMaxYamlNesting) +
+         " deep (counting every unclosed '[' and '{'); expected at most " +
+         std::to_string(kMaxYamlNesting) + " levels";
+}
+
 std::string Child(const std::string& dotted, const std::string& key) {
   return dotted.empty() ? key : dotted + "." + key;
 }
 
 // Every map in the tree has each key once, and every key is a plain scalar (yaml-cpp keeps a
 // repeated key, and a lookup silently finds the first).
-void RejectDuplicateKeys(const YAML::Node& node, const std::string& file,
-                         const std::string& dotted) {
+// `nodes` counts down the values visited: an alias (*a) visits its anchor's value again, so ten
+// lines of ten aliases each make 10^10 values out of 400 bytes (the "billion laughs"), which every
+// walk of the tree (this one, the readers', the emitter's) would take hours over.
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& file, const std::string& dotted,
+                         std::size_t* nodes) {
   const auto at = [&file](const YAML::Mark& mark) {
     return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1) +
            ": ";
   };
+  if (*nodes == 0) {
+    throw ScenarioError(at(node.Mark()) + (dotted.empty() ? "the file" : Printable(dotted)) +
+                        ": the document holds more than " + std::to_string(kMaxYamlValues) +
+                        " values once its aliases (*name) are expanded; expected fewer");
+  }
+  --*nodes;
   if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i) {
-      RejectDuplicateKeys(node[i], file, dotted + "[" + std::to_string(i) + "]");
+      RejectDuplicateKeys(node[i], file, dotted + "[" + std::to_string(i) + "]", nodes);
     }
     return;
   }
@@ -348,6 +429,10 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& file,
     }
     const std::string key = item.first.Scalar();
     const YAML::Mark mark = item.first.Mark();
+    if (ControlCharacter(key) != std::string::npos) {
+      throw ScenarioError(at(mark) + (dotted.empty() ? "the file" : Printable(dotted)) + ": " +
+                          ControlCharacterMessage(key));
+    }
     for (const auto& [other, first] : seen) {
       if (other != key) continue;
       const std::string both =
@@ -359,13 +444,16 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& file,
                           "); expected each key once");
     }
     seen.emplace_back(key, mark);
-    RejectDuplicateKeys(item.second, file, Child(dotted, key));
+    RejectDuplicateKeys(item.second, file, Child(dotted, key), nodes);
   }
 }
 
 }  // namespace
 
 YAML::Node ParseYaml(const std::string& text, const std::string& file) {
+  if (const std::string where = TooDeep(text); !where.empty()) {
+    throw ScenarioError(file + ":" + where + ": " + TooDeepMessage());
+  }
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -373,27 +461,44 @@ YAML::Node ParseYaml(const std::string& text, const std::string& file) {
     throw ScenarioError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
                         std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
   }
-  RejectDuplicateKeys(root, file, "");
+  std::size_t nodes = kMaxYamlValues;
+  RejectDuplicateKeys(root, file, "", &nodes);
   return root;
 }
 
 Override ApplyOverride(const std::string& assignment, YAML::Node* root, const std::string& prefix) {
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw ScenarioError(prefix + assignment +
+    throw ScenarioError(prefix + Printable(assignment) +
                         ": expected key=value (e.g. haptics.deadband_m=0.003)");
   }
   const std::string path = assignment.substr(0, eq);
+  if (ControlCharacter(path) != std::string::npos) {
+    throw ScenarioError(prefix + Printable(assignment) + ": " + ControlCharacterMessage(path));
+  }
+  if (const std::string where = TooDeep(assignment.substr(eq + 1)); !where.empty()) {
+    throw ScenarioError(prefix + Printable(assignment) + ": the value has " + TooDeepMessage());
+  }
   YAML::Node value;
   try {
     value = YAML::Load(assignment.substr(eq + 1));
   } catch (const YAML::ParserException& e) {
-    throw ScenarioError(prefix + assignment + ": the value is not valid YAML: " + e.msg);
+    throw ScenarioError(prefix + Printable(assignment) + ": the value is not valid YAML: " + e.msg);
   }
   try {
-    RejectDuplicateKeys(value, "", path);
-  } catch (const ScenarioError&) {
-    throw ScenarioError(prefix + assignment +
+    std::size_t nodes = kMaxYamlValues;
+    RejectDuplicateKeys(value, "", path, &nodes);
+  } catch (const ScenarioError& e) {
+    if (std::string(e.what()).find("aliases") != std::string::npos) {
+      throw ScenarioError(prefix + Printable(assignment) + ": the value holds more than " +
+                          std::to_string(kMaxYamlValues) +
+                          " values once its aliases (*name) are expanded; expected fewer");
+    }
+    if (std::string(e.what()).find("control character") != std::string::npos) {
+      throw ScenarioError(prefix + Printable(assignment) +
+                          ": the value has a key with a control character; expected plain keys");
+    }
+    throw ScenarioError(prefix + Printable(assignment) +
                         ": the value repeats a key or has a list or map as a key; expected each "
                         "key once");
   }
@@ -402,12 +507,13 @@ Override ApplyOverride(const std::string& assignment, YAML::Node* root, const st
   for (std::size_t start = 0; start <= path.size();) {
     const std::size_t dot = std::min(path.find('.', start), path.size());
     keys.push_back(path.substr(start, dot - start));
-    if (keys.back().empty()) throw ScenarioError(prefix + assignment + ": empty key in the path");
+    if (keys.back().empty())
+      throw ScenarioError(prefix + Printable(assignment) + ": empty key in the path");
     start = dot + 1;
   }
   if (!root->IsMap()) {
     if (root->IsDefined() && !root->IsNull()) {
-      throw ScenarioError(prefix + assignment + ": the scenario is not a map of keys");
+      throw ScenarioError(prefix + Printable(assignment) + ": the scenario is not a map of keys");
     }
     *root = YAML::Node(YAML::NodeType::Map);
   }
@@ -415,7 +521,7 @@ Override ApplyOverride(const std::string& assignment, YAML::Node* root, const st
   for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
     YAML::Node next = chain.back()[keys[i]];
     if (next && !next.IsMap()) {
-      throw ScenarioError(prefix + assignment + ": '" + keys[i] + "' is not a section");
+      throw ScenarioError(prefix + Printable(assignment) + ": '" + keys[i] + "' is not a section");
     }
     if (!next) next = YAML::Node(YAML::NodeType::Map);
     chain.back()[keys[i]] = next;

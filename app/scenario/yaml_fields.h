@@ -170,9 +170,18 @@ class YamlWriter {
   YAML::Emitter* out_;
 };
 
+/// The deepest nesting of flow lists and maps ParseYaml and ApplyOverride accept.
+constexpr int kMaxYamlNesting = 100;
+/// The most values (scalars, lists and maps, aliases counted at every use) a document may hold.
+constexpr std::size_t kMaxYamlValues = 20000;
+
 /// Parses `text` (the contents of `file`) into a YAML node. Throws ScenarioError with the parser's
 /// position, or at the second of two equal keys in one map (anywhere in the tree): "file:5:3:
-/// haptics.deadband_m: set twice (lines 3 and 5); expected each key once".
+/// haptics.deadband_m: set twice (lines 3 and 5); expected each key once". Also rejected, each at
+/// its line and column: a key holding a control character, flow lists and maps nested deeper
+/// than kMaxYamlNesting (yaml-cpp would recurse until the stack overflows), and a document of
+/// more than kMaxYamlValues values once its aliases are expanded (a few lines of aliases of
+/// aliases can stand for billions).
 YAML::Node ParseYaml(const std::string& text, const std::string& file);
 
 /// Applies one override "dotted.key=value" to `root` (the value is parsed as YAML, so

@@ -74,7 +74,12 @@ int Decimals(const std::string& text) {
   const std::string mantissa = text.substr(0, e);
   const std::size_t dot = mantissa.find('.');
   int decimals = dot == std::string::npos ? 0 : static_cast<int>(mantissa.size() - dot - 1);
-  if (e != std::string::npos) decimals -= std::atoi(text.c_str() + e + 1);
+  if (e != std::string::npos) {
+    // strtol saturates where atoi overflowed ("1e-2147483648" made 0 - INT_MIN: undefined
+    // behaviour); no double has an exponent beyond ±400 anyway
+    const long exponent = std::strtol(text.c_str() + e + 1, nullptr, 10);
+    decimals -= static_cast<int>(std::clamp(exponent, -1000L, 1000L));
+  }
   return std::max(decimals, 0);
 }
 
@@ -137,10 +142,14 @@ void ReadScenarios(const YAML::Node& node, const std::string& file, Study* study
       Fail(file, items[i], key, "expected the path of a scenario file");
     }
     const fs::path path = (dir / items[i].Scalar()).lexically_normal();
-    if (!fs::is_regular_file(path)) {
+    // the error_code overload: a name too long for the file system is a bad path, not a throw
+    // (found by tests/fuzz/study_loader_fuzz.cc: std::filesystem_error escaped the loader)
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) {
+      const bool missing = !ec || ec == std::errc::no_such_file_or_directory;
       Fail(file, items[i], key,
-           "expected a scenario file (relative to the study file), '" + path.string() +
-               "' does not exist");
+           "expected a scenario file (relative to the study file), '" + path.string() + "' " +
+               (!missing ? "cannot be checked (" + ec.message() + ")" : "does not exist"));
     }
     study->scenarios.push_back(path.string());
     study->scenario_prefixes.push_back(At(file, items[i]));
@@ -275,6 +284,7 @@ std::vector<unsigned> SeedsOf(const std::string& text, const std::string& prefix
       throw StudyError(prefix + "expected a count of seeds in [1, 1000000]");
     seeds.clear();
     for (unsigned s = 0; s < n; ++s) seeds.push_back(s);
+    return seeds;  // distinct by construction (a set of a million took seconds to check)
   }
   std::set<unsigned> distinct(seeds.begin(), seeds.end());
   if (distinct.size() != seeds.size()) throw StudyError(prefix + "expected each seed once");
@@ -456,6 +466,12 @@ std::vector<std::string> RangeValues(const std::string& text, const std::string&
   }
   const double start = numbers[0], stop = numbers[1], step = numbers[2];
   if (step == 0) throw StudyError(prefix + "range: the step must not be 0");
+  // the number of values, before making any (range(0, 1e300, 1e294) would make a million first)
+  const double count = std::ceil((stop - start) / step);
+  if (count > kMaxRangeValues) {
+    throw StudyError(prefix + "range: " + ShortestDouble(count) + " values; expected at most " +
+                     std::to_string(kMaxRangeValues));
+  }
   const bool integers = IsIntegerText(args[0]) && IsIntegerText(args[1]) && IsIntegerText(args[2]);
   const int decimals = std::max(Decimals(args[0]), Decimals(args[2]));
   const double scale = std::pow(10.0, decimals);
@@ -464,7 +480,9 @@ std::vector<std::string> RangeValues(const std::string& text, const std::string&
     double v = start + static_cast<double>(i) * step;
     if (decimals <= 15) v = std::round(v * scale) / scale;
     if ((step > 0 && !(v < stop)) || (step < 0 && !(v > stop))) break;
-    if (values.size() >= 1000000) throw StudyError(prefix + "range: more than 1000000 values");
+    if (values.size() >= kMaxRangeValues) {
+      throw StudyError(prefix + "range: more than " + std::to_string(kMaxRangeValues) + " values");
+    }
     values.push_back(integers ? std::to_string(static_cast<long long>(v)) : ShortestDouble(v));
   }
   if (values.empty()) {
@@ -529,7 +547,8 @@ Study LoadStudy(const std::string& path) {
 Study SuiteStudy(const std::vector<std::string>& scenario_paths) {
   Study study;
   for (const std::string& p : scenario_paths) {
-    if (!fs::is_regular_file(p)) throw StudyError(p + ": cannot open the scenario file");
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) throw StudyError(p + ": cannot open the scenario file");
     study.scenarios.push_back(fs::absolute(p).lexically_normal().string());
     study.scenario_prefixes.push_back(p + ": ");
   }

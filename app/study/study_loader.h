@@ -68,11 +68,15 @@ void SetSeedsOption(const std::string& option, Study* study);
 /// --set KEY=VALUE: applied to every run, before the varied values.
 void AddSetOption(const std::string& option, Study* study);
 
+/// The most values one range(...) may make.
+constexpr std::size_t kMaxRangeValues = 10000;
+
 /// The values of "range(start, stop, step)" (also "range(stop)", "range(start, stop)"), Hydra's
 /// multirun range: stop is excluded, the step may be negative, floats are allowed. Value i is
 /// start + i·step (not a running sum), rounded to the number of decimals written in start and
 /// step, so range(0, 0.3, 0.1) is 0, 0.1, 0.2 (never 0.30000000000000004). Integers when all three
-/// are. Throws StudyError starting with `prefix` for bad syntax, a zero step or an empty range.
+/// are. Throws StudyError starting with `prefix` for bad syntax, a zero step, an empty range or one
+/// of more than kMaxRangeValues values (counted before any is made).
 std::vector<std::string> RangeValues(const std::string& text, const std::string& prefix);
 
 /// The shortest text that reads back as exactly `x` ("%.{1..17}g"), e.g. 0.1 → "0.1".

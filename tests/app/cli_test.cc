@@ -229,9 +229,10 @@ TEST(CliRunTest, RunExitCodes) {
   EXPECT_TRUE(std::ifstream(out + "/plots/force.png").good());
   EXPECT_EQ(r.code, kExitOk) << r.err;
   EXPECT_NE(r.out.find(out), std::string::npos);
-  // an expectation that cannot hold: 1, with the FAIL line
+  // an expectation that cannot hold: 1, with the FAIL line (the --set bound joins the file's
+  // max: 0.5; a min above it would be bad input)
   r = RunTeleop({"run", scenario, "--out", out, "--no-plots", "--set", "duration_s=0.5", "--set",
-                 "expect.feedback.max_force_n.min=1"});
+                 "expect.feedback.max_force_n.min=0.4"});
   EXPECT_EQ(r.code, kExitExpectationFailed);
   EXPECT_NE(r.out.find("FAIL  feedback.max_force_n"), std::string::npos) << r.out;
   // bad input: 2; a device that is not there (a port in this test's own folder): 3

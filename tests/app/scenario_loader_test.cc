@@ -111,6 +111,42 @@ expect:
   EXPECT_EQ(s.expect[0].max, 3.3);
 }
 
+// a file name too long for the file system is a bad path (std::filesystem threw out of the
+// loader; found by tests/fuzz/study_loader_fuzz.cc, which shares the check)
+TEST(ScenarioLoaderTest, AFileNameTooLongForTheFileSystemIsABadPath) {
+  const std::string name(300, 'x');
+  const std::string error = ErrorOf("robot: {model: " + name + ".xml}\n");
+  EXPECT_EQ(error.rfind("bad.yaml:1:16: robot.model: expected an existing file, '", 0), 0u)
+      << error;
+  EXPECT_NE(error.find(name + ".xml' cannot be checked (File name too long)"), std::string::npos)
+      << error;
+  EXPECT_THROW(LoadScenario(testing::TestTempDir() + "/" + name + ".yaml"), ScenarioError);
+}
+
+// found by tests/fuzz/scenario_override_fuzz.cc: --set expect.feedback.max_force_n.max=1 on a file
+// that names the figure dotted added a second expectation beside the file's (both judged), and
+// the resolved scenario, listing the figure twice, did not load again
+TEST(ScenarioLoaderTest, ASetOfAnExpectedBoundChangesTheFilesEntry) {
+  const std::string path = testing::WriteTempFile(
+      "bounds.yaml", "expect:\n  feedback.max_force_n: {min: 0.5, max: 3.3}\n");
+  const Scenario s = LoadScenario(path, {"expect.feedback.max_force_n.max=1"});
+  ASSERT_EQ(s.expect.size(), 1u);
+  EXPECT_EQ(s.expect[0].metric, "feedback.max_force_n");
+  EXPECT_EQ(s.expect[0].min, 0.5);
+  EXPECT_EQ(s.expect[0].max, 1.0);
+  const Scenario again = LoadScenarioText(path, ResolvedYaml(s), {});
+  ASSERT_EQ(again.expect.size(), 1u);
+  EXPECT_EQ(again.expect[0].max, 1.0);
+  EXPECT_EQ(ErrorOf("expect:\n  feedback.max_force_n: {min: 0.5}\n",
+                    {"expect.feedback.max_force_n.max=0.1"}),
+            "--set expect.feedback.max_force_n: min is above max");
+  // the file itself names each figure once
+  EXPECT_EQ(
+      ErrorOf("expect:\n  feedback.max_force_n: {max: 3}\n  feedback: {max_force_n: {max: 2}}\n"),
+      "bad.yaml:3:27: expect.feedback.max_force_n: the figure feedback.max_force_n is given "
+      "twice (once as a dotted name, once as groups); expected each figure once");
+}
+
 TEST(ScenarioLoaderTest, BadInputNamesFileLineColumnAndKey) {
   EXPECT_EQ(ErrorOf("duration_s: 5\nhaptics:\n  stifness_n_per_m: 3\n").substr(0, 47),
             "bad.yaml:3:3: haptics.stifness_n_per_m: unknown");
@@ -255,6 +291,13 @@ TEST(ScenarioLoaderTest, EachVariantGetsTheFullCheckAndNamesItsLine) {
   EXPECT_EQ(
       ErrorOf(head + "  - {name: v, set: [haptics.max_force_n=0]}\n"),
       "bad.yaml:3:21: variant 'v': haptics.max_force_n: expected a number in (0, 100], got 0");
+  // found by tests/fuzz: a section the entry makes on its way (rates.bogus) named no line
+  EXPECT_EQ(ErrorOf(head + "  - {name: v, set: [rates.bogus.deep=1]}\n"),
+            "bad.yaml:3:21: variant 'v': rates.bogus: unknown key (expected one of: haptic_hz, "
+            "command_hz, physics_dt_s, log_every)");
+  EXPECT_EQ(ErrorOf(head + "  - {name: v, set: [\"rates.command_hz=40\", \"rates.a\\0b=1\"]}\n"),
+            "bad.yaml:3:44: variant 'v': rates.a\\x00b=1: the key 'rates.a\\x00b' holds the "
+            "control character 0x00; expected a plain key");
   // a problem of a key the variant did not set still names the variant
   EXPECT_EQ(ErrorOf(head + "  - {name: huge, set: [mapping.force_scale=1e7]}\n"),
             "bad.yaml: haptics: force_scale must be in [1e-6, 1e6] (in variant 'huge')");

@@ -77,11 +77,12 @@ TEST(StudyExpansion, TheProductIsScenariosGridListRandomSeedsTheLastGridKeyFaste
 
 TEST(StudyExpansion, IdsWidenPast9999) {
   Study s = SuiteStudy({Scenario("box_press")});
-  AddGridOption("a=range(0, 10001)", &s);
+  AddGridOption("a=range(0, 101)", &s);  // two axes: one range makes at most kMaxRangeValues
+  AddGridOption("b=range(0, 100)", &s);
   const std::vector<StudyRun> runs = ExpandStudy(s);
-  ASSERT_EQ(runs.size(), 10001u);
+  ASSERT_EQ(runs.size(), 10100u);
   EXPECT_EQ(runs.front().id, "00000");
-  EXPECT_EQ(runs.back().id, "10000");
+  EXPECT_EQ(runs.back().id, "10099");
 }
 
 // The draws are fixed by the formulas of study_expansion.h, not by a library's distribution.

@@ -258,6 +258,44 @@ TEST(StudyLoader, RangeIsHydrasWithoutTheRunningSumsDrift) {
             "range(stop), got 'range(0, 1'");
 }
 
+// found by tests/fuzz/study_loader_fuzz.cc: a scenario name too long for the file system made
+// std::filesystem throw out of the loader (an uncaught exception in `teleop sweep`)
+TEST(StudyLoader, AScenarioNameTooLongForTheFileSystemIsABadPath) {
+  const std::string name(300, 'x');
+  std::string error;
+  try {
+    LoadStudy(testing::WriteTempFile("long.yaml", "scenarios: [" + name + ".yaml]\n"));
+  } catch (const StudyError& e) {
+    error = e.what();
+  }
+  const std::size_t at = error.find("long.yaml:1:13: scenarios[0]: expected a scenario file");
+  EXPECT_NE(at, std::string::npos) << error;
+  EXPECT_NE(error.find(name + ".yaml' cannot be checked (File name too long)"), std::string::npos)
+      << error;
+  EXPECT_THROW(SuiteStudy({testing::TestTempDir() + "/" + name + ".yaml"}), StudyError);
+}
+
+// found while writing tests/fuzz/study_loader_fuzz.cc (inputs run through its driver): an
+// exponent of INT_MIN overflowed the decimals count (undefined behaviour), a range of a million
+// values was made before it was refused, and a million seeds went through a set (seconds each)
+TEST(StudyLoader, RangeCountsItsValuesFirstAndAnyExponentIsFine) {
+  using V = std::vector<std::string>;
+  EXPECT_EQ(RangeValues("range(1e-2147483648, 2, 1)", ""), (V{"0", "1"}));
+  EXPECT_EQ(RangeValues("range(0, 10000)", "").size(), kMaxRangeValues);
+  try {
+    RangeValues("range(0, 1e300, 1e294)", "x: ");
+    FAIL();
+  } catch (const StudyError& e) {
+    EXPECT_STREQ(e.what(), "x: range: 1000000 values; expected at most 10000");
+  }
+  EXPECT_THROW(RangeValues("range(0, 10001)", ""), StudyError);
+  EXPECT_THROW(RangeValues("range(-1e308, 1e308, 1)", ""), StudyError);  // the span overflows
+  Study study;
+  SetSeedsOption("1000000", &study);  // the largest count: no set of a million to check
+  EXPECT_EQ(study.seeds.size(), 1000000u);
+  EXPECT_EQ(study.seeds.back(), 999999u);
+}
+
 TEST(StudyLoader, ShortestDoubleReadsBackExactly) {
   EXPECT_EQ(ShortestDouble(0.1), "0.1");
   EXPECT_EQ(ShortestDouble(100), "100");

@@ -103,6 +103,78 @@ TEST(YamlFieldsTest, OverridesReplaceOrAddValues) {
             "key; expected each key once");
 }
 
+// found by tests/fuzz (scenario_loader): a key with a NUL byte, which the readers' C-string key
+// names cut short, was reported as an unknown key with a part of its name and no position
+TEST(YamlFieldsTest, KeysWithControlCharactersAreRejectedWhereTheyStand) {
+  EXPECT_EQ(ErrorOf("name: a\n\"co\\0unt\": 2\n"),
+            "t.yaml:2:1: the file: the key 'co\\x00unt' holds the control character 0x00; "
+            "expected a plain key");
+  EXPECT_EQ(ErrorOf("inner:\n  \"ga\\x01in\": 2\n"),
+            "t.yaml:2:3: inner: the key 'ga\\x01in' holds the control character 0x01; expected "
+            "a plain key");
+  EXPECT_EQ(ErrorOf("", {std::string("inner.ga\0in=2", 13)}),
+            "--set inner.ga\\x00in=2: the key 'inner.ga\\x00in' holds the control character "
+            "0x00; expected a plain key");
+  EXPECT_EQ(ErrorOf("", {"inner={\"a\\tb\": 1}"}),
+            "--set inner={\"a\\tb\": 1}: the value has a key with a control character; expected "
+            "plain keys");
+  // the assignment is printed whole, its control characters escaped (a NUL would end what())
+  EXPECT_EQ(ErrorOf("", {std::string("no\0value", 8)}),
+            "--set no\\x00value: expected key=value (e.g. haptics.deadband_m=0.003)");
+}
+
+// found by tests/fuzz (scenario_loader): a section an override creates on its way to its key had
+// no position in the file, and its errors began "t.yaml: " as if the file had set it
+TEST(YamlFieldsTest, ASectionMadeByAnOverrideIsNamedAsTheOverride) {
+  EXPECT_EQ(ErrorOf("", {"inner.bogus.deep=1"}),
+            "--set inner.bogus: unknown key (expected one of: gain, offset)");
+  EXPECT_EQ(ErrorOf("name: a\n", {"bogus.deep=1"}),
+            "--set bogus: unknown key (expected one of: name, count, on, mode, inner)");
+  EXPECT_EQ(ErrorOf("inner: {gain: 2}\n", {"inner.bogus.deep=1"}),
+            "--set inner.bogus: unknown key (expected one of: gain, offset)");
+}
+
+// yaml-cpp 0.7 parses flow collections recursively: deep nesting is refused before it sees it
+TEST(YamlFieldsTest, NestingDeeperThanTheLimitIsRejectedAtItsBracket) {
+  const std::string deep(kMaxYamlNesting, '[');
+  EXPECT_EQ(ErrorOf("name: a\ninner: {offset: " + deep + "]\n"),
+            "t.yaml:2:" + std::to_string(16 + kMaxYamlNesting) +
+                ": lists and maps nested more than 100 deep (counting every unclosed '[' and "
+                "'{'); expected at most 100 levels");
+  EXPECT_EQ(ErrorOf("", {"inner.offset=" + deep + "["}),
+            "--set inner.offset=" + deep +
+                "[: the value has lists and maps nested more than 100 "
+                "deep (counting every unclosed '[' and '{'); expected at most 100 levels");
+  // at the limit, and closed brackets on the way, are fine: the reader's own error comes through
+  std::string closed = "[";
+  for (int i = 0; i < 3 * kMaxYamlNesting; ++i) closed += "[], ";
+  closed += "[]]";
+  EXPECT_EQ(ErrorOf("count: " + closed + "\nname: " + std::string(kMaxYamlNesting, '[') +
+                    std::string(kMaxYamlNesting, ']') + "\n"),
+            "t.yaml:2:7: name: expected a string");
+}
+
+// found with tests/fuzz/scenario_loader_fuzz (a hand-made input: the fuzz target timed out after
+// 1 s): 400 bytes of aliases of aliases (the "billion laughs") stand for 10^7 values
+TEST(YamlFieldsTest, AliasesExpandingPastTheLimitAreRejected) {
+  std::string text = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int i = 1; i < 7; ++i) {
+    text += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) text += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    text += "]\n";
+  }
+  const std::string error = ErrorOf(text);
+  EXPECT_EQ(error.rfind("t.yaml:", 0), 0u) << error;
+  EXPECT_NE(error.find(": the document holds more than 20000 values once its aliases (*name) "
+                       "are expanded; expected fewer"),
+            std::string::npos)
+      << error;
+  // a few aliases are fine
+  EXPECT_EQ(Read("inner: &i {gain: 4}\n").inner.gain, 4.0);
+  EXPECT_EQ(ErrorOf("", {"inner={a: &x [1, 2], b: [*x, *x]}"}),
+            "--set inner.a: unknown key (expected one of: gain, offset)");
+}
+
 TEST(YamlFieldsTest, OverridesCarryTheirSourceIntoMessages) {
   YAML::Node root = ParseYaml("inner: {gain: 2}\n", "t.yaml");
   const Override o = ApplyOverride("inner.gain=-1", &root, "t.yaml:9:5: variant 'v': ");

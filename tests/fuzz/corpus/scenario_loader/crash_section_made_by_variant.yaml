@@ -1,0 +1,2 @@
+variants:
+  - {name: v, set: [rates.bogus.deep=1]}

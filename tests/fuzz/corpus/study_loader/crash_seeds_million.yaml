@@ -1,0 +1,2 @@
+scenarios: ../box_press.yaml
+seeds: 1000000
