@@ -173,17 +173,6 @@ void Session::Stop(double t_s) noexcept {
   if (robot_) robot_->Deactivate();
 }
 
-const std::vector<std::string>& Session::DeviceFigureNames() {
-  static const std::vector<std::string> names = {
-      "udp.received", "udp.accepted", "udp.malformed", "udp.out_of_order", "udp.stale", "udp.empty",
-      "udp.receive_errors", "udp.forces_sent", "udp.send_errors",
-      // the real arm's bus (DynamixelRobotCounters, DxlBusCounters)
-      "dynamixel.state_reads", "dynamixel.missed_reads", "dynamixel.retries", "dynamixel.bad_crc",
-      "dynamixel.timeouts", "dynamixel.wrong_id", "dynamixel.malformed", "dynamixel.away",
-      "dynamixel.restarts", "dynamixel.longest_away_s", "pacer.overruns", "pacer.realtime"};
-  return names;
-}
-
 std::vector<std::string> Session::DeviceWarnings() const {
   return dxl_ != nullptr ? dxl_->warnings() : std::vector<std::string>{};
 }
