@@ -25,9 +25,10 @@ packages=(
   # whose pkg-config links -llapack -lblas without depending on their dev packages)
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   coinor-libipopt-dev liblapack-dev libblas-dev
-  # the fuzz targets (tests/fuzz): clang++ builds them, libFuzzer's runtime ships in
-  # libclang-rt-14-dev on bookworm (the compiler-rt of clang 14)
-  clang libclang-rt-14-dev
+  # the fuzz targets (tests/fuzz) and the sanitized builds (tests/sanitize): clang++ builds them,
+  # libFuzzer's and the sanitizers' runtimes ship in libclang-rt-14-dev on bookworm (the
+  # compiler-rt of clang 14), llvm-symbolizer (file and line in a report) in llvm-14
+  clang libclang-rt-14-dev llvm-14
   # the Slurm launcher's tests (label slurm) run a real single-node cluster:
   # tests/support/slurm_cluster.sh starts munged, slurmctld and slurmd itself (no systemd needed;
   # apt does not start them in containers, where policy-rc.d refuses it)
