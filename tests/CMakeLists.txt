@@ -75,16 +75,11 @@ add_executable(app_tests
   app/check_inputs_test.cc
   app/check_junit_test.cc
   app/cli_test.cc
-  app/dynamixel_bus_test.cc
   app/dynamixel_protocol_test.cc
-  app/dynamixel_robot_test.cc
-  app/dynamixel_run_test.cc
   app/gravity_mujoco_test.cc
   app/static_derivatives_mujoco_test.cc
   app/filter_command_test.cc
   app/kdl_agreement_test.cc
-  app/latest_value_test.cc
-  app/mcap_writer_test.cc
   app/model_agreement_test.cc
   app/mujoco_robot_test.cc
   app/mujoco_world_test.cc
@@ -96,7 +91,6 @@ add_executable(app_tests
   app/series_decimation_test.cc
   app/study_report_test.cc
   app/ros2_messages_test.cc
-  app/run_mcap_test.cc
   app/output_estimate_test.cc
   app/scenario_loader_test.cc
   app/resolved_rate_ik_kdl_test.cc
@@ -109,20 +103,11 @@ add_executable(app_tests
   app/seiko_ik_test.cc
   app/stylus_sources_test.cc
   app/study_expansion_test.cc
-  app/study_launcher_test.cc
   app/study_loader_test.cc
   app/study_plots_test.cc
-  app/study_sweep_test.cc
   app/teleop_error_test.cc
-  app/udp_stylus_test.cc
-  app/udp_telemetry_test.cc
   app/urdf_chain_loader_test.cc
   app/viewer_window_test.cc
-  app/wall_clock_pacer_test.cc
-  app/mouse_stylus_test.cc
-  app/background_writer_test.cc
-  app/live_run_test.cc
-  app/worker_pool_test.cc
   app/yaml_fields_test.cc
 )
 target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})
@@ -130,6 +115,31 @@ target_link_libraries(app_tests PRIVATE teleop_app teleop_test_support teleop_kd
   teleop_ipopt_support GTest::gtest_main teleop_warnings
   PkgConfig::ZSTD PkgConfig::LZ4)  # tests/app/mcap_test_reader.h decompresses the chunks
 gtest_discover_tests(app_tests PROPERTIES LABELS unit ENVIRONMENT "${TELEOP_TEST_ENV}"
+  DISCOVERY_TIMEOUT 30)
+
+# the app tests that start threads, or run code that does (device threads, the log's writer,
+# run.mcap's compressor, the pty emulator, study workers): a binary of their own, so that the
+# ThreadSanitizer build (tests/sanitize/thread_tests.txt) compiles only these
+add_executable(app_thread_tests
+  app/dynamixel_bus_test.cc
+  app/dynamixel_robot_test.cc
+  app/dynamixel_run_test.cc
+  app/latest_value_test.cc
+  app/mcap_writer_test.cc
+  app/run_mcap_test.cc
+  app/study_launcher_test.cc
+  app/study_sweep_test.cc
+  app/udp_stylus_test.cc
+  app/udp_telemetry_test.cc
+  app/wall_clock_pacer_test.cc
+  app/mouse_stylus_test.cc
+  app/background_writer_test.cc
+  app/live_run_test.cc
+  app/worker_pool_test.cc
+)
+target_link_libraries(app_thread_tests PRIVATE teleop_app teleop_test_support GTest::gtest_main
+  teleop_warnings PkgConfig::ZSTD PkgConfig::LZ4)
+gtest_discover_tests(app_thread_tests PROPERTIES LABELS unit ENVIRONMENT "${TELEOP_TEST_ENV}"
   DISCOVERY_TIMEOUT 30)
 
 # the Touch backend (app/hardware/touch_device.cc) compiled against an emulator of the OpenHaptics
@@ -279,7 +289,7 @@ if(NOT TELEOP_SANITIZE)
   # suites of tests/sanitize/thread_tests.txt. Each uses both cores, so it runs alone.
   set(_sanitized_options -DTELEOP_WITH_RENDER=${TELEOP_WITH_RENDER}
     -DTELEOP_WITH_VIEWER=${TELEOP_WITH_VIEWER} -DTELEOP_STRICT=${TELEOP_STRICT})
-  set(_tsan_targets teleop app_tests integration_tests touch_tests)
+  set(_tsan_targets teleop app_thread_tests integration_tests touch_tests)
   if(TELEOP_WITH_RENDER)
     list(APPEND _tsan_targets render_tests)
   endif()

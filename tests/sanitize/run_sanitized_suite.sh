@@ -53,7 +53,8 @@ esac
 configure=(-S "$src" -B "$dir" -DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only"
   -DCMAKE_CXX_COMPILER="$clangxx" -DTELEOP_SANITIZE=$sanitize "$@")
 [ -n "$generator" ] && [ ! -f "$dir/CMakeCache.txt" ] && configure+=(-G "$generator")
-cmake "${configure[@]}" >"$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; exit 1; }
+mkdir -p "$dir"
+cmake "${configure[@]}" >"$dir/configure.log" 2>&1 || { cat "$dir/configure.log"; exit 1; }
 echo "== building $kind ($sanitize) in $dir"
 cmake --build "$dir" -j"$jobs" --target "${targets[@]}"
 
