@@ -71,5 +71,21 @@ export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$here/t
 # sanitizers look for memory and undefined-behaviour errors on code paths a few draws cover
 export TELEOP_IPOPT_PROBLEMS_PER_SHARD=${TELEOP_IPOPT_PROBLEMS_PER_SHARD:-25}
 export TELEOP_RANDOM_SCENARIOS=${TELEOP_RANDOM_SCENARIOS:-100}
+# and the crash-safety test kills 10 runs instead of 50 (each kill is a whole instrumented run)
+export TELEOP_CRASH_KILLS=${TELEOP_CRASH_KILLS:-10}
 echo "== testing $kind"
+if [ "$kind" = asan ]; then
+  # the viewer's tests without LeakSanitizer (ASan and UBSan still on): the software GLX driver
+  # Mesa dlopens (swrast_dri.so) keeps allocations of its context and is unloaded before the leak
+  # check runs, so their stacks name no module a suppression could match (lsan.supp). Its two
+  # tests that need speed stay in the release build (instrumented, the first frame comes after
+  # the capture and the run falls behind real time), as under TSan (thread_tests.txt).
+  status=0
+  ctest --test-dir "$dir" --output-on-failure -j"$jobs" -E '^ViewerTest\.' || status=$?
+  ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 \
+    ctest --test-dir "$dir" --output-on-failure -j"$jobs" -R '^ViewerTest\.' \
+    -E 'TheWindowOpensAndShowsTheArmAndTheBox|AViewedRunKeepsRealTimeWithFewOverruns' ||
+    status=$?
+  exit $status
+fi
 ctest --test-dir "$dir" --output-on-failure -j"$jobs" "${select[@]}"
