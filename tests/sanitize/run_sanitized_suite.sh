@@ -35,7 +35,6 @@ jobs=${TELEOP_SANITIZE_JOBS:-2}
 case $kind in
   asan)
     sanitize=address,undefined
-    select=()
     ;;
   tsan)
     sanitize=thread
