@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <memory>
 #include <thread>
+#include <utility>
 
 namespace teleop::testing {
 namespace {
@@ -147,6 +148,27 @@ Capture CaptureWindow(unsigned long window) {
   }
   XDestroyImage(image);
   return capture;
+}
+
+bool WaitForChangingPicture(unsigned long window, double timeout_s) {
+  const Clock::time_point deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  const auto blank = [](const Capture& shot) {
+    for (std::size_t i = 3; i < shot.rgb.size(); ++i) {
+      if (shot.rgb[i] != shot.rgb[i % 3]) return false;
+    }
+    return true;
+  };
+  Capture previous;
+  while (Clock::now() < deadline) {
+    Capture shot = CaptureWindow(window);
+    if (!blank(shot)) {
+      if (!previous.rgb.empty() && shot.rgb != previous.rgb) return true;
+      previous = std::move(shot);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
 }
 
 bool CloseWindow(unsigned long window) {

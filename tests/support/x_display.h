@@ -48,6 +48,11 @@ unsigned long FindWindow(const std::string& title, double timeout_s);
 bool WindowExists(unsigned long window);
 /// Captures the window's pixels from the X server (as xwd would). Empty on failure.
 Capture CaptureWindow(unsigned long window);
+/// Waits (up to `timeout_s`) until the window shows a picture that changes: a capture unlike the
+/// one before it. A window is mapped before its first frame (blank), and a viewed run's first
+/// frames are all alike until its loop ticks (the overlay's clock then moves), so this is the
+/// moment input reaches a running session. False if the picture never changed.
+bool WaitForChangingPicture(unsigned long window, double timeout_s);
 /// Asks the window to close (WM_DELETE_WINDOW, what a window manager's close button sends).
 bool CloseWindow(unsigned long window);
 /// Runs `xdotool ARGS` with the test's DISPLAY; returns its exit code.

@@ -59,7 +59,11 @@ class ViewerTest : public ::testing::Test {
     all.insert(all.end(), args.begin(), args.end());
     for (const char* a : {"--view", "--quiet", "--no-plots"}) all.push_back(a);
     pid_ = testing::SpawnTeleop(all, dir_);
-    const unsigned long window = testing::FindWindow(kTitle, 30.0);
+    unsigned long window = testing::FindWindow(kTitle, 30.0);
+    // the loop anchors the target at the stylus's first sample, so a drag before the first tick
+    // would be lost: wait until the loop runs (the overlay's clock moves), which an instrumented
+    // build may reach seconds after the window opened
+    if (window != 0 && !testing::WaitForChangingPicture(window, 30.0)) window = 0;
     if (window != 0) {
       // no window manager: input goes to the window under the pointer
       testing::Xdotool("mousemove --window " + std::to_string(window) + " 480 270");
