@@ -118,7 +118,10 @@ add_library(teleop_app STATIC
   ${TELEOP_REPORT_ASSETS_CC}
 )
 target_include_directories(teleop_app PUBLIC ${PROJECT_SOURCE_DIR} ${urdfdom_INCLUDE_DIRS})
-target_compile_definitions(teleop_app PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# the checkout's path, on the one file that answers for it: on every file it would make each
+# checkout's objects differ, and a compiler cache could share none between checkouts
+set_source_files_properties(model/source_tree.cc PROPERTIES
+  COMPILE_DEFINITIONS TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(teleop_app
   PUBLIC teleop_core teleop_dynamixel_protocol teleop_build_info mujoco::mujoco yaml-cpp
   PRIVATE ${urdfdom_LIBRARIES} CLI11::CLI11 Threads::Threads teleop_warnings)
