@@ -71,3 +71,8 @@ target_link_libraries(touch_latency_bench PRIVATE teleop_app openhaptics_emulato
 # writing a run's report.html (box_press as shipped):  build/tests/bench/html_report_bench
 add_executable(html_report_bench html_report_bench.cc)
 target_link_libraries(html_report_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+
+# a whole box_press tick against bare mj_step on the same scene, and the sinks' share of it
+# (issue bar: the tick <= 1.5x mj_step):  build/tests/bench/tick_bench
+add_executable(tick_bench tick_bench.cc)
+target_link_libraries(tick_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
