@@ -134,6 +134,7 @@ add_executable(app_thread_tests
   app/wall_clock_pacer_test.cc
   app/mouse_stylus_test.cc
   app/background_writer_test.cc
+  app/csv_log_writer_test.cc
   app/live_run_test.cc
   app/worker_pool_test.cc
 )

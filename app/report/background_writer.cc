@@ -2,10 +2,12 @@
 
 #include <cerrno>
 #include <cstring>
+#include <utility>
 
 namespace teleop::app {
 
-BackgroundWriter::BackgroundWriter(std::FILE* file) : file_(file) {
+BackgroundWriter::BackgroundWriter(std::FILE* file, Encoder encoder)
+    : file_(file), encoder_(std::move(encoder)) {
   current_.reserve(kChunkBytes);
   thread_ = std::thread([this] { WriteQueued(); });
 }
@@ -53,8 +55,14 @@ void BackgroundWriter::WriteQueued() {
     full_.pop_front();
     const bool skip = failed_;
     lock.unlock();
-    // the disk is written outside the lock: the producer can hand over meanwhile
-    const bool ok = skip || std::fwrite(chunk.data(), 1, chunk.size(), file_) == chunk.size();
+    // encoded and written outside the lock: the producer can hand over meanwhile
+    const std::vector<char>* out = &chunk;
+    if (encoder_ && !skip) {
+      encoded_.clear();
+      encoder_(chunk, &encoded_);
+      out = &encoded_;
+    }
+    const bool ok = skip || std::fwrite(out->data(), 1, out->size(), file_) == out->size();
     const int error = errno;
     lock.lock();
     if (!ok && !failed_) error_number_ = error;

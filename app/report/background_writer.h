@@ -15,10 +15,15 @@
 /// - The bytes reach the file in the order appended. Finish writes what is left, flushes the
 ///   stream and joins the thread; it returns false if any write failed (the rest is dropped
 ///   once one fails). The FILE* stays open and owned by the caller.
+/// - With an Encoder, what reaches the file is each chunk as the encoder turns it into bytes, on
+///   the writer thread: the producer may append raw numbers and leave their formatting to that
+///   thread (CsvLogWriter). A chunk always holds whole Appends, so the encoder sees whole
+///   records.
 
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -27,7 +32,12 @@ namespace teleop::app {
 
 class BackgroundWriter {
  public:
-  explicit BackgroundWriter(std::FILE* file);
+  /// Turns one chunk of appended bytes (whole Appends) into the bytes to write; runs on the
+  /// writer thread. `written` is the encoder's to fill (cleared before each call).
+  using Encoder = std::function<void(const std::vector<char>& appended, std::vector<char>* written)>;
+
+  /// `encoder` null: the appended bytes are written as they are.
+  explicit BackgroundWriter(std::FILE* file, Encoder encoder = nullptr);
   ~BackgroundWriter();
   BackgroundWriter(const BackgroundWriter&) = delete;
   BackgroundWriter& operator=(const BackgroundWriter&) = delete;
@@ -47,6 +57,8 @@ class BackgroundWriter {
   void WriteQueued();  // the writer thread
 
   std::FILE* file_;
+  Encoder encoder_;
+  std::vector<char> encoded_;  // the writer thread's
   std::vector<char> current_;  // the producer's chunk
 
   std::mutex mutex_;

@@ -26,8 +26,9 @@ class CsvLogWriter {
   void WriteRow(const double* values, std::size_t count);
   std::size_t rows() const { return rows_; }
 
-  /// From now on the rows are written by a thread of their own (BackgroundWriter): WriteRow
-  /// then never waits for the disk, and a failed write is reported by Commit instead.
+  /// From now on the rows are formatted and written by a thread of their own (BackgroundWriter):
+  /// WriteRow then only copies the numbers (no formatting, never a wait for the disk), the text
+  /// is the same, and a failed write is reported by Commit instead.
   void WriteInBackground();
 
   /// Completes the file under its final name. Throws OutputError.

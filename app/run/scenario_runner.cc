@@ -485,11 +485,11 @@ RunResult WriteRun(const Scenario& scenario, const RunOptions& options, std::str
 
   // the run: one session, its sinks in summary order
   Session session(model, PacingOf(options));
-  // a loop on the wall clock must not wait for the disk
-  if (session.paced()) {
-    if (log) log->WriteInBackground();
-    if (trace) trace->WriteInBackground();
-  }
+  // the log's numbers are formatted and written beside the loop, paced or not: shortest
+  // round-trip text costs a quarter of a tick's physics (tests/bench/tick_bench.cc), and a loop
+  // on the wall clock must not wait for the disk
+  if (log) log->WriteInBackground();
+  if (trace && session.paced()) trace->WriteInBackground();
   const TickLog tick_log(model->chain(), &session.pipeline().ik());
   const double hz = scenario.rates.haptic_hz;
   ClockSink clock;

@@ -165,11 +165,12 @@ TEST_P(DiskFull, IsExit3NamingTheFileAndLeavesTheEarlierOutputs) {
 
 // free_motion for 3 s: log.csv about 2.7 MB, run.mcap about 1.4 MB (zstd) or 5.1 MB (none)
 std::vector<DiskFullCase> DiskFullCases() {
-  return {// the log fills the disk while the run goes on (its 1 MB buffer flushed from the loop)
-          DiskFullCase{"LogCsv", {}, 512 * 1024, "log.csv", ": write failed (File too large"},
-          // a paced run's log is written by its BackgroundWriter, its failure found at the end
-          // (without run.mcap, which would fail first: it is committed first)
-          DiskFullCase{"LogCsvInBackground",
+  return {// the log fills the disk while the run goes on: its writer thread fails, and the run
+          // finds it when it commits the log (without run.mcap, which would fail first: it is
+          // committed first)
+          DiskFullCase{"LogCsv", {"--no-mcap"}, 512 * 1024, "log.csv", ": write failed (File too large"},
+          // the same in a paced run
+          DiskFullCase{"LogCsvPaced",
                        {"--speed", "max", "--no-mcap"},
                        512 * 1024,
                        "log.csv",
