@@ -99,8 +99,9 @@ const char* McapCompressionName(McapCompression compression) {
 
 void McapWriterOptions::Validate() const {
   if (chunk_bytes < 1024) throw std::invalid_argument("chunk_bytes: expected at least 1024");
-  if (zstd_level < 1 || zstd_level > ZSTD_maxCLevel()) {
-    throw std::invalid_argument("zstd_level: expected 1 to " + std::to_string(ZSTD_maxCLevel()));
+  if (zstd_level == 0 || zstd_level < ZSTD_minCLevel() || zstd_level > ZSTD_maxCLevel()) {
+    throw std::invalid_argument("zstd_level: expected " + std::to_string(ZSTD_minCLevel()) +
+                                " to " + std::to_string(ZSTD_maxCLevel()) + ", not 0");
   }
 }
 

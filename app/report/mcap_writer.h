@@ -83,9 +83,11 @@ struct McapWriterOptions {
   McapCompression compression{McapCompression::kZstd};
   /// a chunk closes when its uncompressed records reach this size
   std::size_t chunk_bytes{1 << 20};
-  /// zstd's level: 1, chosen by tests/bench/mcap_bench.sh (on box_press level 3 is 1 % smaller
-  /// and 3 points slower; the levels up to 15 are no smaller)
-  int zstd_level{1};
+  /// zstd's level (ZSTD_minCLevel() to ZSTD_maxCLevel(), not 0, which zstd reads as its
+  /// default): -1, zstd's first fast level (`zstd --fast=1`), chosen on box_press's run.mcap:
+  /// twice level 1's speed for a 2 % larger file (level 3 is 1 % smaller than level 1 and slower;
+  /// the levels up to 15 are no smaller)
+  int zstd_level{-1};
   /// Throws std::invalid_argument naming the field.
   void Validate() const;
 };
