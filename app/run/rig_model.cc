@@ -106,7 +106,8 @@ std::shared_ptr<const RigModel> RigModel::Build(const Scenario& scenario) {
     // simulated: the scene with the scenario's world: edits and physics step; on hardware the
     // MJCF is only read for the servo model
     MjModelPtr scene = hardware ? LoadMjcf(scenario.robot.model)
-                                : LoadSceneModel(scenario.robot.model, scenario.world);
+                                : LoadSceneModel(scenario.robot.model, scenario.world,
+                                                 MjcfParts::kPhysics);
     scene->opt.timestep = scenario.rates.physics_dt_s;
     std::shared_ptr<const mjModel> model = std::move(scene);
     ReadServoModel(*model, chain, &table);
@@ -150,6 +151,17 @@ std::shared_ptr<const RigModel> RigModel::Build(const Scenario& scenario) {
     }
   }
   return rig;
+}
+
+std::shared_ptr<const mjModel> RigModel::visual_model() const {
+  if (!mj_model_) return nullptr;
+  // call_once: a failed compile throws and leaves the flag unset, so a later call tries again
+  std::call_once(visual_once_, [this] {
+    MjModelPtr scene = LoadSceneModel(scenario_.robot.model, scenario_.world, MjcfParts::kAll);
+    scene->opt.timestep = mj_model_->opt.timestep;
+    visual_model_ = std::move(scene);
+  });
+  return visual_model_;
 }
 
 }  // namespace teleop::app

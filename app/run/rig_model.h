@@ -10,6 +10,7 @@
 /// nothing (app/run/session.h). Sessions over one model give byte-identical runs.
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -65,8 +66,14 @@ class RigModel {
   const Scenario& scenario() const { return scenario_; }
   const SerialChain& chain() const { return chain_; }
   const RobotTable& robot_table() const { return table_; }
-  /// The compiled scene; null with robot.backend: hardware.
+  /// The compiled scene the simulation steps, without its purely visual geoms
+  /// (MjcfParts::kPhysics); null with robot.backend: hardware.
   const std::shared_ptr<const mjModel>& mj_model() const { return mj_model_; }
+  /// The same scene with everything that is drawn (MjcfParts::kAll, the scenario's world applied),
+  /// for the video and the viewer: compiled on the first call (thread-safe), as only a drawn run
+  /// needs it. Its qpos is mj_model()'s. Null with robot.backend: hardware. Throws
+  /// MujocoLoadError.
+  std::shared_ptr<const mjModel> visual_model() const;
   const SettledState& settled() const { return settled_; }
   /// master.source: recorded: the trace's samples; else null.
   const std::shared_ptr<const std::vector<StylusSample>>& recorded_samples() const {
@@ -87,6 +94,8 @@ class RigModel {
   SerialChain chain_;
   RobotTable table_;
   std::shared_ptr<const mjModel> mj_model_;
+  mutable std::once_flag visual_once_;
+  mutable std::shared_ptr<const mjModel> visual_model_;  // set once, under visual_once_
   SettledState settled_;
   std::shared_ptr<const std::vector<StylusSample>> recorded_;
   PipelineConfig pipeline_config_;

@@ -316,7 +316,7 @@ std::unique_ptr<ViewerWindow> OpenViewer(const RigModel& model, const RunOptions
   config.camera.elevation_deg = scenario.render.elevation_deg;
   config.camera.distance_m = scenario.render.distance_m;
   config.camera.lookat_m = scenario.render.lookat_m;
-  return std::make_unique<ViewerWindow>(*model.mj_model(), config, live);
+  return std::make_unique<ViewerWindow>(*model.visual_model(), config, live);
 }
 
 }  // namespace

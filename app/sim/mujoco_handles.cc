@@ -1,14 +1,56 @@
 #include "app/sim/mujoco_handles.h"
 
+#include <cstring>
 #include <fstream>
 #include <new>
 
 namespace teleop::app {
 
-MjModelPtr LoadMjcf(const std::string& path) {
+namespace {
+
+// A model in MuJoCo's virtual file system that includes `path` with discardvisual set, named as
+// if it stood beside it (an <include> is found relative to the including file's folder, and
+// compiler attributes of several <compiler> elements merge: MuJoCo's XML reference).
+class PhysicsWrapper {
+ public:
+  explicit PhysicsWrapper(const std::string& path) {
+    const std::size_t slash = path.rfind('/');
+    const std::string folder = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+    const std::string file = path.substr(folder.size());
+    const std::string text = "<mujoco><compiler discardvisual=\"true\"/><include file=\"" +
+                             file + "\"/></mujoco>";
+    mj_defaultVFS(&vfs_);
+    if (mj_makeEmptyFileVFS(&vfs_, kName, static_cast<int>(text.size())) != 0) {
+      throw std::bad_alloc();
+    }
+    std::memcpy(vfs_.filedata[mj_findFileVFS(&vfs_, kName)], text.data(), text.size());
+    path_ = folder + kName;
+  }
+  ~PhysicsWrapper() { mj_deleteVFS(&vfs_); }
+  PhysicsWrapper(const PhysicsWrapper&) = delete;
+  PhysicsWrapper& operator=(const PhysicsWrapper&) = delete;
+
+  const mjVFS* vfs() const { return &vfs_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  static constexpr const char* kName = "teleop-physics-parts.xml";
+  mjVFS vfs_;
+  std::string path_;
+};
+
+}  // namespace
+
+MjModelPtr LoadMjcf(const std::string& path, MjcfParts parts) {
   if (!std::ifstream(path)) throw MujocoLoadError(path + ": cannot open the MJCF file");
   char error[1000] = "";
-  MjModelPtr model(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
+  MjModelPtr model;
+  if (parts == MjcfParts::kPhysics) {
+    const PhysicsWrapper wrapper(path);
+    model.reset(mj_loadXML(wrapper.path().c_str(), wrapper.vfs(), error, sizeof(error)));
+  } else {
+    model.reset(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
+  }
   if (!model) throw MujocoLoadError(path + ": " + error);
   return model;
 }

@@ -26,8 +26,20 @@ class MujocoLoadError : public BadInputError {
   using BadInputError::BadInputError;
 };
 
-/// Loads and compiles an MJCF file. Throws MujocoLoadError.
-MjModelPtr LoadMjcf(const std::string& path);
+/// What of an MJCF file to compile.
+enum class MjcfParts {
+  kAll,
+  /// Without the purely visual geoms (MuJoCo's compiler option discardvisual: every geom with
+  /// contype = conaffinity = 0). The bodies, joints, actuators, sites, cameras and lights, and so
+  /// qpos, ctrl and every id but the geoms', are those of kAll. MuJoCo 2.2's collision pass
+  /// visits every geom each step, whether it can collide or not: the arm's eleven visual meshes
+  /// would make each mj_step about a quarter slower.
+  kPhysics,
+};
+
+/// Loads and compiles an MJCF file (kPhysics: through a wrapper model in memory, beside the file,
+/// that includes it with discardvisual set). Throws MujocoLoadError.
+MjModelPtr LoadMjcf(const std::string& path, MjcfParts parts = MjcfParts::kAll);
 
 /// A fresh mjData for `model`. Throws std::bad_alloc if MuJoCo cannot allocate it.
 MjDataPtr MakeData(const mjModel& model);

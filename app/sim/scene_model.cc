@@ -78,8 +78,9 @@ void ApplyWorld(const WorldConfig& world, mjModel* model) {
   }
 }
 
-MjModelPtr LoadSceneModel(const std::string& mjcf_path, const WorldConfig& world) {
-  MjModelPtr model = LoadMjcf(mjcf_path);
+MjModelPtr LoadSceneModel(const std::string& mjcf_path, const WorldConfig& world,
+                          MjcfParts parts) {
+  MjModelPtr model = LoadMjcf(mjcf_path, parts);
   ApplyWorld(world, model.get());
   return model;
 }

@@ -74,7 +74,9 @@ void SpringSolref(double stiffness_n_per_m, double damping_ns_per_m, double invw
 /// and geom named `box`, the geom is not a box, or the box body is not welded to the world.
 void ApplyWorld(const WorldConfig& world, mjModel* model);
 
-/// Loads and compiles `mjcf_path` (LoadMjcf), then ApplyWorld. Throws MujocoLoadError.
-MjModelPtr LoadSceneModel(const std::string& mjcf_path, const WorldConfig& world);
+/// Loads and compiles `mjcf_path` (LoadMjcf, `parts` of it), then ApplyWorld. Throws
+/// MujocoLoadError.
+MjModelPtr LoadSceneModel(const std::string& mjcf_path, const WorldConfig& world,
+                          MjcfParts parts = MjcfParts::kAll);
 
 }  // namespace teleop::app
