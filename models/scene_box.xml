@@ -10,6 +10,8 @@
 -->
 <mujoco model="vx300s_box">
   <include file="vx300s/vx300s.xml"/>
+  <!-- MuJoCo resolves mesh files against the main file's directory, not the included file's -->
+  <compiler meshdir="vx300s/meshes"/>
 
   <option timestep="0.001" integrator="Euler" cone="elliptic" impratio="10"/>
 

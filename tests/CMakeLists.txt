@@ -242,7 +242,7 @@ endif()
 
 # render: off-screen frames and video, only in builds that can render
 if(TELEOP_WITH_RENDER)
-  add_executable(render_tests render/render_test.cc)
+  add_executable(render_tests render/render_test.cc render/arm_silhouette_test.cc)
   target_link_libraries(render_tests PRIVATE teleop_app teleop_test_support GTest::gtest_main
     teleop_warnings)
   gtest_discover_tests(render_tests PROPERTIES LABELS render ENVIRONMENT "${TELEOP_TEST_ENV}"
