@@ -23,7 +23,9 @@ OffscreenRecorder::OffscreenRecorder(const mjModel& model, const RecorderSpec& s
   model_copy_.vis.global.offwidth = spec.width;
   model_copy_.vis.global.offheight = spec.height;
   model_copy_.vis.quality.offsamples = spec.multisamples;
-  if (spec.shadow_size > 0) model_copy_.vis.quality.shadowsize = spec.shadow_size;
+  // without shadows the map is never drawn, yet mjr_makeContext allocates it at the model's size
+  // (2048² in models/scene_box.xml: some 50 ms of OSMesa set-up per run)
+  model_copy_.vis.quality.shadowsize = spec.shadow_size > 0 ? spec.shadow_size : 1;
 
   mjv_defaultScene(&scene_);
   mjv_defaultCamera(&camera_);
@@ -38,6 +40,7 @@ OffscreenRecorder::OffscreenRecorder(const mjModel& model, const RecorderSpec& s
     throw RenderError("MuJoCo's off-screen framebuffer is not active (mjr_setBuffer fell back)");
   }
   scene_.flags[mjRND_SHADOW] = spec.shadow_size > 0 ? 1 : 0;
+  scene_.flags[mjRND_REFLECTION] = spec.reflections ? 1 : 0;
 
   if (!spec.camera.name.empty()) {
     const int id = mj_name2id(&model_, mjOBJ_CAMERA, spec.camera.name.c_str());

@@ -5,8 +5,8 @@
 ///
 /// Setup checks what MuJoCo would otherwise get wrong silently: the off-screen buffer must really
 /// be active after mjr_setBuffer, and the requested size must fit the model's off-screen size
-/// (<visual><global offwidth offheight>). Scene quality (shadow map size, multisampling) can be
-/// lowered per run for speed. Decorations: those of app/render/scene_decorations.h (the target
+/// (<visual><global offwidth offheight>). Scene quality (shadow map size, multisampling,
+/// reflections) can be lowered per run for speed. Decorations: those of app/render/scene_decorations.h (the target
 /// marker, the contact and stylus forces as arrows) and an overlay with the time and the forces.
 /// Create, use and destroy on one thread, with an OsMesaContext alive and current.
 
@@ -35,6 +35,10 @@ struct RecorderSpec {
   CameraSpec camera;
   int shadow_size{0};   ///< shadow map size; 0 = no shadows
   int multisamples{0};  ///< off-screen multisampling
+  /// Mirror images in reflective materials (the floor of models/scene_box.xml, reflectance 0.05).
+  /// MuJoCo draws every geom a second time for them: in software rendering they cost as much as
+  /// the scene itself (tests/bench/render_bench.cc), for a faint copy of the arm on the floor.
+  bool reflections{false};
 };
 
 class OffscreenRecorder {

@@ -76,6 +76,14 @@ void VideoEncoder::Push(std::vector<unsigned char> frame) {
   changed_.notify_all();
 }
 
+std::vector<unsigned char> VideoEncoder::TakeBuffer() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (spare_.empty()) return {};
+  std::vector<unsigned char> buffer = std::move(spare_.back());
+  spare_.pop_back();
+  return buffer;
+}
+
 void VideoEncoder::WriterLoop() {
   for (;;) {
     std::vector<unsigned char> frame;
@@ -100,6 +108,8 @@ void VideoEncoder::WriterLoop() {
       }
       done += static_cast<std::size_t>(n);
     }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (spare_.size() < kQueueFrames) spare_.push_back(std::move(frame));
   }
 }
 

@@ -23,6 +23,9 @@ class VideoEncoder {
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;
 
+  /// A buffer for the next frame: one the writer has finished with if there is one (so frames
+  /// reuse a few buffers instead of allocating and faulting in a new one each), else an empty one.
+  std::vector<unsigned char> TakeBuffer();
   /// Queues one frame of width·height·3 bytes, top row first; another size is
   /// std::invalid_argument.
   void Push(std::vector<unsigned char> frame);
@@ -45,6 +48,7 @@ class VideoEncoder {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<std::vector<unsigned char>> queue_;
+  std::vector<std::vector<unsigned char>> spare_;  // written frames' buffers, for TakeBuffer
   bool closing_{false};
   bool write_failed_{false};
   bool finished_{false};

@@ -50,7 +50,7 @@ void VideoRecording::Update(double t_s, const FrameDecorations& decorations) {
   // a frame is due at every multiple of the frame period of simulated time
   while (impl_->next_frame * impl_->frame_period_s <= t_s + 1e-9) {
     const auto start = std::chrono::steady_clock::now();
-    std::vector<unsigned char> frame;
+    std::vector<unsigned char> frame = impl_->encoder.TakeBuffer();
     impl_->recorder.Render(&impl_->world->data(), decorations, &frame);
     impl_->encoder.Push(std::move(frame));
     ++impl_->next_frame;
