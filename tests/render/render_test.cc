@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "app/model/source_tree.h"
 #include "app/render/offscreen_recorder.h"
@@ -130,6 +133,56 @@ TEST(RenderVideoTest, AOneSecondRunGivesA30FrameH264Video) {
   EXPECT_NEAR(frames, 30, 1);
   std::ifstream partial(options.out_dir + "/video.mp4.partial");
   EXPECT_FALSE(partial.good());
+}
+
+// the raw RGB bytes (rgb24) of every frame ffmpeg decodes from `input` with `options` before -i
+std::vector<unsigned char> DecodeRgb(const std::string& options, const std::string& input) {
+  const std::string command = "ffmpeg -v error " + options + " -i '" + input +
+                              "' -f rawvideo -pix_fmt rgb24 -";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+  std::vector<unsigned char> bytes;
+  unsigned char buffer[1 << 16];
+  std::size_t n = 0;
+  while (pipe && (n = fread(buffer, 1, sizeof(buffer), pipe.get())) > 0) {
+    bytes.insert(bytes.end(), buffer, buffer + n);
+  }
+  return bytes;
+}
+
+// renders/reference/box_press_3s.png, the frame the README shows, is frame 90 (t = 3.00 s) of
+// `teleop run scenarios/box_press.yaml --render`: a box_press cut at 3.02 s ends on that frame (one
+// cut at 3.00 s stops a tick short of it), and what the current model, scene and recorder draw
+// there must still look like it. Both pictures went through H.264 once, in different places of
+// their videos, so they agree closely but not bit for bit: measured 30 samples more than 48
+// levels apart and a mean difference of 0.10; the frame at 3.50 s differs from it by 1171 and
+// 0.34.
+TEST(RenderVideoTest, TheReadmeFrameIsWhatBoxPressRendersAtThreeSeconds) {
+  RunOptions options;
+  options.out_dir = ::testing::TempDir() + "/render_reference";
+  options.render = true;
+  options.plots = false;
+  const Scenario scenario =
+      LoadScenario(SourceTreeRoot() + "/scenarios/box_press.yaml", {"duration_s=3.02"});
+  RunScenario(scenario, options);
+  constexpr std::size_t kFrameBytes = 640 * 480 * 3;
+  // the last frames of the video (seeking from its end decodes only the final GOP's tail)
+  const std::vector<unsigned char> tail = DecodeRgb("-sseof -0.5", options.out_dir + "/video.mp4");
+  ASSERT_GE(tail.size(), kFrameBytes);
+  ASSERT_EQ(tail.size() % kFrameBytes, 0u);
+  const std::vector<unsigned char> rendered(tail.end() - kFrameBytes, tail.end());
+  const std::vector<unsigned char> reference =
+      DecodeRgb("", SourceTreeRoot() + "/renders/reference/box_press_3s.png");
+  ASSERT_EQ(reference.size(), kFrameBytes);
+  double sum = 0.0;
+  std::size_t far = 0;
+  for (std::size_t i = 0; i < kFrameBytes; ++i) {
+    const int d = std::abs(rendered[i] - reference[i]);
+    sum += d;
+    far += d > 48;
+  }
+  // a moved arm, another material or camera, a missing overlay shifts thousands of samples far
+  EXPECT_LT(sum / kFrameBytes, 0.25);
+  EXPECT_LT(far, 300u) << "samples more than 48 levels apart";
 }
 
 }  // namespace
