@@ -6,9 +6,10 @@
 /// Setup checks what MuJoCo would otherwise get wrong silently: the off-screen buffer must really
 /// be active after mjr_setBuffer, and the requested size must fit the model's off-screen size
 /// (<visual><global offwidth offheight>). Scene quality (shadow map size, multisampling,
-/// reflections) can be lowered per run for speed. Decorations: those of app/render/scene_decorations.h (the target
-/// marker, the contact and stylus forces as arrows) and an overlay with the time and the forces.
-/// Create, use and destroy on one thread, with an OsMesaContext alive and current.
+/// reflections) can be lowered per run for speed. Decorations: those of
+/// app/render/scene_decorations.h (the target marker, the contact and stylus forces as arrows) and
+/// an overlay with the time and the forces. Create, use and destroy on one thread, with an
+/// OsMesaContext alive and current.
 
 #include <mujoco/mujoco.h>
 

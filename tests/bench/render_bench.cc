@@ -11,7 +11,6 @@
 //   three settings, reflections off as in a run.
 // Items per second = frames per second.
 #include <benchmark/benchmark.h>
-
 #include <dlfcn.h>
 #include <sys/resource.h>
 
@@ -23,7 +22,6 @@
 #include "app/render/osmesa_context.h"
 #include "app/render/video_encoder.h"
 #include "app/sim/mujoco_handles.h"
-
 
 namespace teleop::app {
 namespace {
@@ -80,7 +78,7 @@ void BM_FrameStages(benchmark::State& state) {
   mjv_defaultCamera(&camera);
   mjv_defaultOption(&option);
   mjr_defaultContext(&context);
-  option.geomgroup[2] = meshes;  // models/vx300s/vx300s.xml: visual meshes in group 2,
+  option.geomgroup[2] = meshes;   // models/vx300s/vx300s.xml: visual meshes in group 2,
   option.geomgroup[3] = !meshes;  // collision primitives in group 3
   mjv_makeScene(world.model.get(), &scene, 2000);
   mjr_makeContext(&settings, &context, mjFONTSCALE_150);

@@ -137,8 +137,8 @@ TEST(RenderVideoTest, AOneSecondRunGivesA30FrameH264Video) {
 
 // the raw RGB bytes (rgb24) of every frame ffmpeg decodes from `input` with `options` before -i
 std::vector<unsigned char> DecodeRgb(const std::string& options, const std::string& input) {
-  const std::string command = "ffmpeg -v error " + options + " -i '" + input +
-                              "' -f rawvideo -pix_fmt rgb24 -";
+  const std::string command =
+      "ffmpeg -v error " + options + " -i '" + input + "' -f rawvideo -pix_fmt rgb24 -";
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
   std::vector<unsigned char> bytes;
   unsigned char buffer[1 << 16];
