@@ -5,8 +5,8 @@
 //   without floor reflections (counters in ms per frame);
 // - BM_EncodeOnly: ffmpeg/x264 fed one fixed frame, its CPU per frame (getrusage of the child);
 // - BM_RecordSampleApproach: MuJoCo's sample/record.cc (render, read pixels, write raw frames;
-//   nothing overlapped) for three quality settings: MuJoCo's default (4096 shadow map, 4x
-//   multisampling), no shadows, and neither;
+//   nothing overlapped, reflections on as there) for three quality settings: MuJoCo's default
+//   (4096 shadow map, 4x multisampling), no shadows, and neither;
 // - BM_OursRenderAndEncode: our recorder + encoder (rendering overlapped with encoding), same
 //   three settings, reflections off as in a run.
 // Items per second = frames per second.
