@@ -512,7 +512,8 @@ RunResult WriteRun(const Scenario& scenario, const RunOptions& options, std::str
   // the window and the video cannot share the process's OpenGL (see --render above)
   const bool render = (options.render || scenario.render.enabled) && options.video && !options.view;
   if (render && options.write_outputs) {
-    video = std::make_unique<VideoSink>(session.world(), scenario.render, scenario.duration_s,
+    video = std::make_unique<VideoSink>(*session.world(), model->visual_model(), scenario.render,
+                                        scenario.duration_s,
                                         dir + "/video.mp4", model->pipeline_config().mapping.R_BD);
     sinks.push_back(video.get());
   }

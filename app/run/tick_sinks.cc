@@ -188,9 +188,10 @@ void TraceSink::OnTick(const TickView& tick) {
 
 // ---- video ---------------------------------------------------------------------------------
 
-VideoSink::VideoSink(MujocoWorld* world, const RenderConfig& config, double duration_s,
-                     const std::string& path, const Eigen::Matrix3d& R_BD)
-    : video_(std::make_unique<VideoRecording>(world, config, path)),
+VideoSink::VideoSink(const MujocoWorld& world, std::shared_ptr<const mjModel> drawn,
+                     const RenderConfig& config, double duration_s, const std::string& path,
+                     const Eigen::Matrix3d& R_BD)
+    : video_(std::make_unique<VideoRecording>(world, std::move(drawn), config, path)),
       R_BD_(R_BD),
       last_frame_t_s_(duration_s - 0.5 / config.fps) {
   decorations_.show_target = true;

@@ -146,10 +146,11 @@ class TraceSink final : public TickSink {
 
 class VideoSink final : public TickSink {
  public:
-  /// Sets up the recording of `world` into `path`; `R_BD` turns the stylus force into robot axes
-  /// for its arrow. Throws RenderError.
-  VideoSink(MujocoWorld* world, const RenderConfig& config, double duration_s,
-            const std::string& path, const Eigen::Matrix3d& R_BD);
+  /// Sets up the recording of `world`, drawn as `drawn` (VideoRecording), into `path`; `R_BD`
+  /// turns the stylus force into robot axes for its arrow. Throws RenderError.
+  VideoSink(const MujocoWorld& world, std::shared_ptr<const mjModel> drawn,
+            const RenderConfig& config, double duration_s, const std::string& path,
+            const Eigen::Matrix3d& R_BD);
   void Start(const RobotState& robot) override;
   void OnTick(const TickView& tick) override;
   /// The figures; the file is completed by Complete().

@@ -17,8 +17,11 @@ bool RenderingAvailable();
 
 class VideoRecording {
  public:
-  /// Sets up GL, the recorder and the encoder writing `path`. Throws RenderError.
-  VideoRecording(MujocoWorld* world, const RenderConfig& config, const std::string& path);
+  /// Sets up GL, the recorder and the encoder writing `path`. Each frame draws `drawn` (the
+  /// scene with its visual geoms, RigModel::visual_model) in the state `world` simulates, whose
+  /// model must have drawn's joints. Throws RenderError.
+  VideoRecording(const MujocoWorld& world, std::shared_ptr<const mjModel> drawn,
+                 const RenderConfig& config, const std::string& path);
   ~VideoRecording();
 
   /// Renders and queues every frame due up to simulated time t_s.

@@ -7,7 +7,8 @@ bool RenderingAvailable() { return false; }
 
 struct VideoRecording::Impl {};
 
-VideoRecording::VideoRecording(MujocoWorld*, const RenderConfig&, const std::string&) {
+VideoRecording::VideoRecording(const MujocoWorld&, std::shared_ptr<const mjModel>,
+                               const RenderConfig&, const std::string&) {
   throw RenderError("this build has no renderer (configured with TELEOP_WITH_RENDER=OFF)");
 }
 VideoRecording::~VideoRecording() = default;

@@ -48,9 +48,14 @@ MjModelPtr LoadMjcf(const std::string& path, MjcfParts parts) {
   if (parts == MjcfParts::kPhysics) {
     const PhysicsWrapper wrapper(path);
     model.reset(mj_loadXML(wrapper.path().c_str(), wrapper.vfs(), error, sizeof(error)));
-  } else {
-    model.reset(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
+    if (model) return model;
+    // through the wrapper MuJoCo's XML errors lose their line ("line 0"): the file's own load
+    // says where
+    const std::string wrapped = error;
+    MjModelPtr plain(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
+    throw MujocoLoadError(path + ": " + (plain ? wrapped : std::string(error)));
   }
+  model.reset(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
   if (!model) throw MujocoLoadError(path + ": " + error);
   return model;
 }

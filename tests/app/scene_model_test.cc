@@ -194,5 +194,64 @@ TEST(SceneModelTest, SpringSolrefIsTheDirectFormScaledByTheBodysInverseWeight) {
   EXPECT_NEAR(solref[1], -100.0 * 0.05 * 10.0, 1e-9);
 }
 
+TEST(SceneModelTest, ThePhysicsPartsAreTheSceneWithoutItsVisualGeomsAndMoveTheSame) {
+  const std::string scene = DefaultSceneModelPath();
+  const MjModelPtr all = LoadSceneModel(scene, WorldConfig{});
+  const MjModelPtr physics = LoadSceneModel(scene, WorldConfig{}, MjcfParts::kPhysics);
+  int visual = 0;
+  for (int g = 0; g < all->ngeom; ++g) {
+    if (all->geom_contype[g] == 0 && all->geom_conaffinity[g] == 0) ++visual;
+  }
+  EXPECT_EQ(visual, 11);  // the arm's meshes (the finger's twice)
+  EXPECT_EQ(physics->ngeom, all->ngeom - visual);
+  for (int g = 0; g < physics->ngeom; ++g) {
+    EXPECT_TRUE(physics->geom_contype[g] != 0 || physics->geom_conaffinity[g] != 0) << g;
+  }
+  // the same bodies, joints, controls, sites, cameras and lights
+  EXPECT_EQ(physics->nbody, all->nbody);
+  EXPECT_EQ(physics->njnt, all->njnt);
+  EXPECT_EQ(physics->nq, all->nq);
+  EXPECT_EQ(physics->nu, all->nu);
+  EXPECT_EQ(physics->nsite, all->nsite);
+  EXPECT_EQ(physics->ncam, all->ncam);
+  EXPECT_EQ(physics->nlight, all->nlight);
+  for (int b = 0; b < all->nbody; ++b) {
+    EXPECT_STREQ(mj_id2name(physics.get(), mjOBJ_BODY, b), mj_id2name(all.get(), mjOBJ_BODY, b));
+  }
+  // the visual geoms have no say in the physics: a second of the arm falling onto the box moves
+  // both to the same bits
+  MjDataPtr a = MakeData(*all);
+  MjDataPtr p = MakeData(*physics);
+  for (mjData* d : {a.get(), p.get()}) {
+    d->qpos[1] = 0.9;  // shoulder forward, down toward the box
+    d->qpos[2] = 0.6;
+  }
+  for (int k = 0; k < 1000; ++k) {
+    mj_step(all.get(), a.get());
+    mj_step(physics.get(), p.get());
+  }
+  EXPECT_GT(a->ncon, 0);
+  for (int i = 0; i < all->nq; ++i) EXPECT_EQ(a->qpos[i], p->qpos[i]) << i;
+}
+
+TEST(SceneModelTest, APhysicsLoadNamesTheFileAndTheLineOfAnError) {
+  const std::string bad = testing::WriteTempFile("bad_scene.xml", R"(<mujoco>
+  <worldbody>
+    <geom name="floor" type="plane" size="0 0 0.05" bogus="1"/>
+  </worldbody>
+</mujoco>)");
+  for (const MjcfParts parts : {MjcfParts::kAll, MjcfParts::kPhysics}) {
+    try {
+      LoadMjcf(bad, parts);
+      ADD_FAILURE() << "loaded";
+    } catch (const MujocoLoadError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(bad + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find("bogus"), std::string::npos) << what;
+      EXPECT_NE(what.find("line 3"), std::string::npos) << what;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace teleop::app

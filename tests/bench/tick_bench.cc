@@ -1,9 +1,11 @@
 // A whole box_press tick against the physics alone, on the same compiled scene, and what the tick
 // spends between the two. Issue bar: the whole tick at most 1.5x the bare mj_step.
 //
-//   BM_BareMjStep       mj_step on models/scene_box.xml as box_press compiles it, the arm driven by
-//                       the controls box_press itself gave it (recorded once, replayed): the
-//                       physics limit, with the same contacts
+//   BM_BareMjStep/0     mj_step on models/scene_box.xml as box_press compiles it for simulation
+//                       (without its visual geoms, MjcfParts::kPhysics), the arm driven by the
+//                       controls box_press itself gave it (recorded once, replayed): the physics
+//                       limit, with the same contacts
+//   BM_BareMjStep/1     the same on the whole scene, its eleven visual meshes included
 //   BM_Tick/<stage>     box_press's ticks through RunTicks (app/run/scenario_runner.h) with the
 //                       sinks of a run up to <stage>:
 //                         0 session   stylus, pipeline, servo model and physics, no sinks
@@ -98,7 +100,9 @@ const RecordedControls& BoxPressControls() {
 
 void BM_BareMjStep(benchmark::State& state) {
   const RecordedControls& recorded = BoxPressControls();
-  const mjModel& m = *BoxPress()->mj_model();
+  const std::shared_ptr<const mjModel> model =
+      state.range(0) == 0 ? BoxPress()->mj_model() : BoxPress()->visual_model();
+  const mjModel& m = *model;
   mjData* d = mj_makeData(&m);
   const int nu = m.nu;
   for (auto _ : state) {
@@ -114,9 +118,10 @@ void BM_BareMjStep(benchmark::State& state) {
     benchmark::DoNotOptimize(d->qpos[0]);
   }
   mj_deleteData(d);
+  state.SetLabel(state.range(0) == 0 ? "simulated scene" : "drawn scene");
   CountTicks(state, recorded.ticks);
 }
-BENCHMARK(BM_BareMjStep)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_BareMjStep)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 const char* const kStages[] = {"session", "figures", "log_in_loop", "log", "mcap"};
 
