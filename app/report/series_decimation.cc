@@ -99,4 +99,68 @@ std::vector<std::pair<double, double>> IntervalsAbove(
   return intervals;
 }
 
+PixelColumnDecimator::PixelColumnDecimator(double t_first, double t_last, double left_px,
+                                           double right_px)
+    : t_first_(t_first),
+      span_s_(t_last > t_first ? t_last - t_first : 0.0),
+      width_px_(right_px - left_px),
+      left_px_(left_px),
+      first_column_px_(std::floor(left_px)) {
+  const double columns = std::floor(right_px) - first_column_px_ + 1.0;
+  columns_.resize(columns >= 1.0 ? static_cast<std::size_t>(columns) : 1);
+}
+
+std::size_t PixelColumnDecimator::ColumnOf(double t) const {
+  // the contract's expression, operation for operation
+  const double x = span_s_ > 0.0 ? left_px_ + (t - t_first_) / span_s_ * width_px_ : left_px_;
+  const double column = std::floor(x) - first_column_px_;
+  if (!(column > 0.0)) return 0;  // NaN too
+  return std::min(columns_.size() - 1, static_cast<std::size_t>(column));
+}
+
+void PixelColumnDecimator::Add(double t, double value) {
+  ++samples_;
+  Column& c = columns_[ColumnOf(t)];
+  if (!std::isfinite(value)) {
+    if (!c.gap) c.t_gap = t;
+    c.gap = true;
+    return;
+  }
+  const Point p{t, value};
+  if (c.count++ == 0) {
+    c.first = c.min = c.max = c.last = p;
+    return;
+  }
+  if (value < c.min.value) c.min = p;
+  if (value > c.max.value) c.max = p;
+  c.last = p;
+}
+
+std::vector<PixelColumnDecimator::Point> PixelColumnDecimator::Points() const {
+  std::vector<Point> points;
+  for (const Column& c : columns_) {
+    Point column[5];
+    std::size_t n = 0;
+    if (c.count > 0) {
+      column[n++] = c.first;
+      column[n++] = c.min;
+      column[n++] = c.max;
+      column[n++] = c.last;
+    }
+    if (c.gap) column[n++] = {c.t_gap, kNaN};
+    // stable: the gap after a finite sample of the same time
+    std::stable_sort(column, column + n, [](const Point& a, const Point& b) { return a.t < b.t; });
+    for (std::size_t i = 0; i < n; ++i) {
+      // one sample that is several of first/min/max/last: once (times increase within a series
+      // of a log, so the same time is the same sample)
+      if (i > 0 && column[i].t == column[i - 1].t && !std::isnan(column[i].value) &&
+          !std::isnan(column[i - 1].value)) {
+        continue;
+      }
+      points.push_back(column[i]);
+    }
+  }
+  return points;
+}
+
 }  // namespace teleop::app

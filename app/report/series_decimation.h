@@ -17,6 +17,7 @@
 /// with a NaN value (a gap in the line). Times must not decrease (a log's t).
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace teleop::app {
@@ -61,5 +62,52 @@ class SeriesDecimator {
 /// from its first column's first time to its last column's last time.
 std::vector<std::pair<double, double>> IntervalsAbove(
     const std::vector<SeriesDecimator::Column>& columns, double threshold);
+
+/// M4 decimation of a time series for a line drawn at a known pixel width: per pixel column its
+/// first, lowest, highest and last sample, in time order (Jugel et al., "M4: A
+/// Visualization-Oriented Time Series Data Aggregation", PVLDB 7(10), 2014, section 3: a line
+/// through these four points per column rasterizes as the line through every sample). Streaming,
+/// memory O(columns).
+///
+/// The series is drawn with t in [t_first, t_last] mapped linearly onto the pixels
+/// x = left_px + (t − t_first) / (t_last − t_first) · (right_px − left_px) (gnuplot's plot area
+/// with that x range); a sample's column is floor(x), clamped into the plot area's columns
+/// floor(left_px) .. floor(right_px). When t_first = t_last every sample is in one column.
+///
+/// Non-finite values are not drawn: a column's four points are of its finite values (the earliest
+/// on ties), and a column with a non-finite value also gives a NaN point (a gap, which breaks the
+/// line) at the time of its first one. Times must not decrease.
+class PixelColumnDecimator {
+ public:
+  using Point = SeriesDecimator::Point;
+
+  PixelColumnDecimator(double t_first, double t_last, double left_px, double right_px);
+
+  void Add(double t, double value);
+
+  /// The column of a sample at `t`, 0 for floor(left_px).
+  std::size_t ColumnOf(double t) const;
+  std::size_t column_count() const { return columns_.size(); }
+  std::size_t samples() const { return samples_; }
+  /// Per column with samples: first, min, max, last (and the gap) in time order, a sample that is
+  /// more than one of them given once. At most 5 points per column.
+  std::vector<Point> Points() const;
+
+ private:
+  struct Column {
+    std::size_t count{0};  // finite samples
+    Point first{}, min{}, max{}, last{};
+    bool gap{false};
+    double t_gap{0.0};
+  };
+
+  double t_first_;
+  double span_s_;  // t_last − t_first, 0 when they are the same
+  double width_px_;
+  double left_px_;
+  double first_column_px_;
+  std::size_t samples_{0};
+  std::vector<Column> columns_;
+};
 
 }  // namespace teleop::app

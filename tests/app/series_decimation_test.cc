@@ -1,7 +1,8 @@
 // SeriesDecimator: a short series is kept whole, a long one keeps every column's minimum and
 // maximum exactly (checked against brute force over the same columns), whatever its length; the
 // column count stays within [max/2, max]; non-finite values make gaps; IntervalsAbove joins
-// neighbouring columns.
+// neighbouring columns. PixelColumnDecimator (M4): every pixel column's first, lowest, highest and
+// last sample are drawn, checked against brute force on noise with single-sample spikes.
 #include "app/report/series_decimation.h"
 
 #include <gtest/gtest.h>
@@ -9,7 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
+#include <utility>
 #include <vector>
 
 namespace teleop::app {
@@ -110,6 +113,84 @@ TEST(SeriesDecimatorTest, IntervalsAboveJoinNeighbouringColumns) {
   const auto one = IntervalsAbove(coarse.columns(), 0.5);
   ASSERT_EQ(one.size(), 1u);
   EXPECT_EQ(one[0], std::make_pair(32.0, 47.0));
+}
+
+// the pixel column of sample t as a reader of the contract computes it
+long ColumnOfSample(double t, double t_first, double t_last, double left, double right) {
+  const double x = left + (t - t_first) / (t_last - t_first) * (right - left);
+  return std::clamp(static_cast<long>(std::floor(x)), static_cast<long>(std::floor(left)),
+                    static_cast<long>(std::floor(right)));
+}
+
+TEST(PixelColumnDecimatorTest, EveryPixelColumnKeepsItsFirstLowestHighestAndLastSample) {
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  // the tracking plot's area at 1200 px (96 .. 1007) and a joints panel's (fractional edges)
+  for (const auto& [left, right] : {std::pair{96.0, 1007.0}, std::pair{83.93, 581.505}}) {
+    for (const std::size_t n : {50u, 911u, 8501u, 60001u}) {
+      std::vector<double> values(n);
+      for (double& v : values) v = noise(random);
+      // single-sample spikes, one of them the very last sample
+      for (std::size_t k = 1; k < 8; ++k) values[k * n / 8] = (k % 2 ? 40.0 : -40.0) + k;
+      values[n - 1] = 99.0;
+      const double t_first = 0.0, t_last = 0.001 * static_cast<double>(n - 1);
+      PixelColumnDecimator d(t_first, t_last, left, right);
+      for (std::size_t i = 0; i < n; ++i) d.Add(0.001 * static_cast<double>(i), values[i]);
+      EXPECT_EQ(d.samples(), n);
+      const std::vector<PixelColumnDecimator::Point> points = d.Points();
+      const auto has = [&points](double t, double v) {
+        return std::any_of(points.begin(), points.end(),
+                           [&](const auto& p) { return p.t == t && p.value == v; });
+      };
+      // brute force: each pixel column's samples
+      std::map<long, std::vector<std::size_t>> columns;
+      for (std::size_t i = 0; i < n; ++i) {
+        columns[ColumnOfSample(0.001 * static_cast<double>(i), t_first, t_last, left, right)]
+            .push_back(i);
+      }
+      for (const auto& [column, samples] : columns) {
+        const auto lo = std::min_element(samples.begin(), samples.end(),
+                                         [&](auto a, auto b) { return values[a] < values[b]; });
+        const auto hi = std::max_element(samples.begin(), samples.end(),
+                                         [&](auto a, auto b) { return values[a] < values[b]; });
+        for (const std::size_t i : {samples.front(), *lo, *hi, samples.back()}) {
+          EXPECT_TRUE(has(0.001 * static_cast<double>(i), values[i]))
+              << "n " << n << " column " << column << " sample " << i;
+        }
+      }
+      for (std::size_t k = 1; k < 8; ++k) {
+        EXPECT_TRUE(has(0.001 * static_cast<double>(k * n / 8), values[k * n / 8])) << n;
+      }
+      // in time order, at most four points per column, every sample of a short series
+      EXPECT_TRUE(std::is_sorted(points.begin(), points.end(),
+                                 [](const auto& a, const auto& b) { return a.t < b.t; }));
+      EXPECT_LE(points.size(), 4 * columns.size());
+      if (n <= columns.size()) {
+        EXPECT_EQ(points.size(), n);
+      }
+      EXPECT_EQ(points.front().t, t_first);
+      EXPECT_EQ(points.back().value, 99.0);
+    }
+  }
+}
+
+TEST(PixelColumnDecimatorTest, ANonFiniteValueIsAGapAndOneTimeIsOneColumn) {
+  const double kNaN = std::numeric_limits<double>::quiet_NaN();
+  PixelColumnDecimator d(0.0, 9.0, 0.0, 9.0);  // a sample a pixel
+  for (int i = 0; i < 10; ++i) d.Add(i, i == 4 ? kNaN : 1.0 * i);
+  const std::vector<PixelColumnDecimator::Point> points = d.Points();
+  ASSERT_EQ(points.size(), 10u);
+  EXPECT_EQ(points[4].t, 4.0);
+  EXPECT_TRUE(std::isnan(points[4].value));
+  EXPECT_EQ(d.ColumnOf(9.0), 9u);
+  EXPECT_EQ(d.ColumnOf(-1.0), 0u);
+  EXPECT_EQ(d.ColumnOf(20.0), 9u);
+  // a log of one row: every sample in one column
+  PixelColumnDecimator one(2.0, 2.0, 96.0, 1007.0);
+  one.Add(2.0, 5.0);
+  EXPECT_EQ(one.ColumnOf(2.0), 0u);
+  ASSERT_EQ(one.Points().size(), 1u);
+  EXPECT_EQ(one.Points()[0].value, 5.0);
 }
 
 }  // namespace
