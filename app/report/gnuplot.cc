@@ -12,11 +12,13 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <utility>
 
 namespace teleop::app {
 namespace {
 
 constexpr const char* kGnuplot = "gnuplot";
+constexpr const char* kMarker = "teleop-plot: ";
 
 // the last 12 bytes of every complete PNG: the empty IEND chunk (length 0, "IEND", its CRC)
 bool EndsAsPng(const std::string& path) {
@@ -48,7 +50,8 @@ std::string GnuplotMessage(const std::string& output) {
     std::string line = Trim(output.substr(start, end - start));
     start = end + 1;
     if (line.rfind(kStdinLine, 0) == 0) line.erase(0, std::strlen(kStdinLine));
-    if (line.empty() || line == previous || line.rfind("gnuplot>", 0) == 0 ||
+    if (line.empty() || line == previous || line.rfind(kMarker, 0) == 0 ||
+        line.rfind("gnuplot>", 0) == 0 ||
         line.rfind("multiplot>", 0) == 0 || line.find_first_not_of("^ ") == std::string::npos) {
       continue;
     }
@@ -72,19 +75,50 @@ std::string GnuplotNumber(double value) {
   return text;
 }
 
+std::string GnuplotFileMarker(const std::string& file) {
+  return "print " + GnuplotQuoted(kMarker + file) + "\n";
+}
+
+namespace {
+
+// the file of the last marker in `output` (`file` before any), and `output` without the markers
+std::pair<std::string, std::string> SplitMarkers(const std::string& output, std::string file) {
+  std::string rest;
+  for (std::size_t start = 0; start < output.size();) {
+    std::size_t end = output.find('\n', start);
+    if (end == std::string::npos) end = output.size();
+    const std::string line = output.substr(start, end - start);
+    if (line.rfind(kMarker, 0) == 0) {
+      file = line.substr(std::strlen(kMarker));
+      // a marker names the file gnuplot writes, "<plot>.partial": the error names the plot
+      if (file.size() > std::strlen(kPartialSuffix) &&
+          file.compare(file.size() - std::strlen(kPartialSuffix), std::string::npos,
+                       kPartialSuffix) == 0) {
+        file.erase(file.size() - std::strlen(kPartialSuffix));
+      }
+    } else {
+      rest += line + (end < output.size() ? "\n" : "");
+    }
+    start = end + 1;
+  }
+  return {file, rest};
+}
+
+}  // namespace
+
 std::string GnuplotPngTerminal(int width_px, int height_px) {
   return "set encoding utf8\nset terminal pngcairo noenhanced size " + std::to_string(width_px) +
          "," + std::to_string(height_px) + " font 'Sans,10'\n";
 }
 
-// Runs gnuplot with `script` on stdin; throws OutputError naming `file` unless it exits with 0.
 // stdin, stdout and stderr are one socket: writing with MSG_NOSIGNAL cannot raise SIGPIPE if
 // gnuplot dies early, and polling the one descriptor cannot deadlock on a full pipe.
-void RunGnuplot(const std::string& script, const std::string& file,
-                const std::function<bool()>& cancelled) {
+GnuplotProcess::GnuplotProcess(std::string file, const std::string& preamble)
+    : file_(std::move(file)) {
   int fds[2];
   if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0) {
-    throw OutputError(file + ": cannot run gnuplot (socketpair: " + std::strerror(errno) + ")");
+    error_ = std::string("cannot run gnuplot (socketpair: ") + std::strerror(errno) + ")";
+    return;
   }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -93,46 +127,81 @@ void RunGnuplot(const std::string& script, const std::string& file,
   }
   char arg0[] = "gnuplot";
   char* argv[] = {arg0, nullptr};
-  pid_t pid = 0;
-  const int spawn_error = posix_spawnp(&pid, kGnuplot, &actions, nullptr, argv, environ);
+  const int spawn_error = posix_spawnp(&pid_, kGnuplot, &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
   close(fds[1]);
-  const int fd = fds[0];
   if (spawn_error != 0) {
-    close(fd);
-    throw OutputError(file + ": cannot run gnuplot (" + std::strerror(spawn_error) +
-                      "); expected gnuplot on PATH (Debian package gnuplot-nox, scripts/setup.sh)");
+    close(fds[0]);
+    pid_ = -1;
+    error_ = std::string("cannot run gnuplot (") + std::strerror(spawn_error) +
+             "); expected gnuplot on PATH (Debian package gnuplot-nox, scripts/setup.sh)";
+    return;
   }
+  fd_ = fds[0];
+  fcntl(fd_, F_SETFL, fcntl(fd_, F_GETFL) | O_NONBLOCK);
+  Send(preamble);
+}
 
-  fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
-  std::size_t sent = 0;
+GnuplotProcess::~GnuplotProcess() {
+  if (fd_ >= 0) close(fd_);
+  if (pid_ > 0) {
+    kill(pid_, SIGKILL);
+    int status = 0;
+    while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+}
+
+void GnuplotProcess::Send(const std::string& text) {
+  if (fd_ < 0 || stdin_closed_) return;
+  pending_ += text;
+  // what the socket takes now; Finish sends the rest
+  while (!pending_.empty()) {
+    const ssize_t n = send(fd_, pending_.data(), pending_.size(), MSG_NOSIGNAL);
+    if (n <= 0) break;
+    pending_.erase(0, static_cast<std::size_t>(n));
+  }
+}
+
+std::string GnuplotProcess::Finish(const std::string& script,
+                                   const std::function<bool()>& cancelled) {
+  if (!error_.empty()) throw OutputError(file_ + ": " + error_);
+  pending_ += script;
   std::string output;
   for (;;) {
-    pollfd p{fd, static_cast<short>(POLLIN | (sent < script.size() ? POLLOUT : 0)), 0};
+    const bool sending = !stdin_closed_;
+    pollfd p{fd_, static_cast<short>(POLLIN | (sending ? POLLOUT : 0)), 0};
     const int ready = poll(&p, 1, cancelled ? 20 : -1);
     if (ready < 0) {
       if (errno == EINTR) continue;
       break;
     }
     if (cancelled && cancelled()) {
-      kill(pid, SIGKILL);
-      close(fd);
+      kill(pid_, SIGKILL);
+      close(fd_);
+      fd_ = -1;
       int status = 0;
-      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
       }
-      throw PlotsCancelled(file + ": cancelled");
+      pid_ = -1;
+      throw PlotsCancelled(SplitMarkers(output, file_).first + ": cancelled");
     }
     if (ready == 0) continue;
-    if (sent < script.size() && (p.revents & (POLLOUT | POLLERR | POLLHUP))) {
-      const ssize_t n = send(fd, script.data() + sent, script.size() - sent, MSG_NOSIGNAL);
-      if (n > 0) sent += static_cast<std::size_t>(n);
+    if (sending && (p.revents & (POLLOUT | POLLERR | POLLHUP))) {
+      const ssize_t n = pending_.empty()
+                            ? 0
+                            : send(fd_, pending_.data(), pending_.size(), MSG_NOSIGNAL);
+      if (n > 0) pending_.erase(0, static_cast<std::size_t>(n));
       // gnuplot is gone (EPIPE): stop writing, its exit status tells the rest
-      if (n < 0 && errno != EAGAIN && errno != EINTR) sent = script.size();
-      if (sent == script.size()) shutdown(fd, SHUT_WR);
+      if (n < 0 && errno != EAGAIN && errno != EINTR) pending_.clear();
+      if (pending_.empty()) {
+        shutdown(fd_, SHUT_WR);
+        stdin_closed_ = true;
+      }
     }
     if (p.revents & (POLLIN | POLLERR | POLLHUP)) {
       char buffer[4096];
-      const ssize_t n = read(fd, buffer, sizeof(buffer));
+      const ssize_t n = read(fd_, buffer, sizeof(buffer));
       if (n > 0) {
         output.append(buffer, static_cast<std::size_t>(n));
       } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {
@@ -140,20 +209,32 @@ void RunGnuplot(const std::string& script, const std::string& file,
       }
     }
   }
-  close(fd);
+  close(fd_);
+  fd_ = -1;
 
+  const auto [failed, rest] = SplitMarkers(output, file_);
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw OutputError(file + ": gnuplot lost (" + std::strerror(errno) + ")");
+  while (waitpid(pid_, &status, 0) < 0) {
+    if (errno != EINTR) {
+      pid_ = -1;
+      throw OutputError(failed + ": gnuplot lost (" + std::strerror(errno) + ")");
+    }
   }
+  pid_ = -1;
   if (WIFSIGNALED(status)) {
-    throw OutputError(file + ": gnuplot killed by signal " + std::to_string(WTERMSIG(status)) +
-                      ": " + GnuplotMessage(output));
+    throw OutputError(failed + ": gnuplot killed by signal " + std::to_string(WTERMSIG(status)) +
+                      ": " + GnuplotMessage(rest));
   }
   if (WEXITSTATUS(status) != 0) {
-    throw OutputError(file + ": gnuplot failed (exit status " +
-                      std::to_string(WEXITSTATUS(status)) + "): " + GnuplotMessage(output));
+    throw OutputError(failed + ": gnuplot failed (exit status " +
+                      std::to_string(WEXITSTATUS(status)) + "): " + GnuplotMessage(rest));
   }
+  return rest;
+}
+
+std::string RunGnuplot(const std::string& script, const std::string& file,
+                       const std::function<bool()>& cancelled) {
+  return GnuplotProcess(file).Finish(script, cancelled);
 }
 
 void RenamePartialsIntoPlace(const std::vector<std::string>& paths) {

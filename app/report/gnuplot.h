@@ -1,13 +1,17 @@
 #pragma once
 /// Drawing PNGs with gnuplot, shared by the run plots (app/report/plots.h) and the study plots
-/// (app/study/study_plots.h): one gnuplot process per plot, fed its script on stdin; each PNG
+/// (app/study/study_plots.h): gnuplot processes fed their scripts on stdin (one or more plots
+/// each, every plot introduced by GnuplotFileMarker); each PNG
 /// written as "<file>.partial" and renamed into place only when every plot of the set has been
 /// drawn, so a failure leaves no plot that looks finished.
 ///
 /// Needs `gnuplot` (Debian gnuplot-nox, 5.4 or later, pngcairo terminal) on PATH.
 
+#include <sys/types.h>
+
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/report/atomic_file.h"
@@ -33,12 +37,49 @@ std::string GnuplotNumber(double value);
 /// size in pixels, font Sans 10; preceded by "set encoding utf8".
 std::string GnuplotPngTerminal(int width_px, int height_px);
 
-/// Runs gnuplot with `script` on stdin. Throws OutputError naming `file` unless it exits with 0:
-/// gnuplot missing from PATH (the message names gnuplot and its Debian package), killed, or
-/// failing (with its messages). `cancelled` (optional) is asked every 20 ms while gnuplot runs:
-/// once it returns true, gnuplot is killed and PlotsCancelled thrown.
-void RunGnuplot(const std::string& script, const std::string& file,
-                const std::function<bool()>& cancelled = {});
+/// The command that starts the commands of the plot into `file` in a script of several plots:
+/// gnuplot prints "teleop-plot: <file>", so a failure names the plot it failed in.
+std::string GnuplotFileMarker(const std::string& file);
+
+/// Runs gnuplot with `script` on stdin and returns what it printed (stdout and stderr, without
+/// the GnuplotFileMarker lines). Throws OutputError naming the file of the last
+/// GnuplotFileMarker gnuplot printed (`file` before any) unless it exits with 0: gnuplot missing
+/// from PATH (the message names gnuplot and its Debian package), killed, or failing (with its
+/// messages). `cancelled` (optional) is asked every 20 ms while gnuplot runs: once it returns
+/// true, gnuplot is killed and PlotsCancelled thrown.
+std::string RunGnuplot(const std::string& script, const std::string& file,
+                       const std::function<bool()>& cancelled = {});
+
+/// One gnuplot process, started before its script is known (so that its start, its libraries and
+/// its fonts cost nothing when the plots are due): stdin, stdout and stderr are one socket.
+class GnuplotProcess {
+ public:
+  /// Starts gnuplot and sends it `preamble` (e.g. the terminal and a warm-up plot). A failure to
+  /// start is thrown by Finish, as RunGnuplot throws it, naming `file`.
+  explicit GnuplotProcess(std::string file, const std::string& preamble = "");
+  GnuplotProcess(const GnuplotProcess&) = delete;
+  GnuplotProcess& operator=(const GnuplotProcess&) = delete;
+  /// Kills gnuplot if Finish has not waited for it.
+  ~GnuplotProcess();
+
+  /// The file errors name before gnuplot prints a GnuplotFileMarker.
+  void set_file(std::string file) { file_ = std::move(file); }
+
+  /// Sends `text` now, as far as the socket takes it without waiting (Finish sends the rest).
+  void Send(const std::string& text);
+
+  /// Sends `script` after what was sent, closes gnuplot's stdin and waits for it to exit: returns
+  /// and throws as RunGnuplot.
+  std::string Finish(const std::string& script, const std::function<bool()>& cancelled = {});
+
+ private:
+  std::string file_;
+  std::string error_;  // gnuplot could not start
+  pid_t pid_{-1};
+  int fd_{-1};
+  bool stdin_closed_{false};
+  std::string pending_;  // sent by Finish
+};
 
 /// Renames every "<path>.partial" of `paths` to <path>, after checking that all exist (else
 /// OutputError "<path>: gnuplot wrote nothing", nothing renamed) and that every .png among them

@@ -1,36 +1,32 @@
 #include "app/report/plots.h"
 
 #include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <fstream>
 #include <future>
+#include <limits>
+#include <memory>
 #include <stdexcept>
+#include <utility>
 
 #include "app/report/atomic_file.h"
 #include "app/report/gnuplot.h"
+#include "app/report/series_decimation.h"
 
 namespace teleop::app {
 namespace {
 
 constexpr int kMinSizePx = 64;
+// the gnuplots drawing the four plots at once, two plots each (this machine has 2 cores; with
+// four, the two extra starts cost more than they overlap)
+constexpr std::size_t kGnuplotProcesses = 2;
 constexpr int kMaxSizePx = 8192;
-
-// one PNG: the log columns gnuplot copies into the datablock $d (one read of log.csv per plot,
-// at most 14 columns, gnuplot's limit) and the commands that draw from $d
-struct PlotJob {
-  std::string file;
-  std::string table_using;
-  std::string commands;
-};
-
-std::string Short(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.3g", value);
-  return text;
-}
 
 std::string Trim(const std::string& s) {
   const auto first = s.find_first_not_of(" \t\r");
@@ -38,15 +34,15 @@ std::string Trim(const std::string& s) {
   return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
 }
 
-// the header row of log.csv, split into trimmed names; the file needs a data row after it
-std::vector<std::string> ReadHeader(const std::string& path) {
+// the header row of log.csv, split into trimmed names, and the first data row after it
+std::vector<std::string> ReadHeader(const std::string& path, std::string* first_row) {
   std::ifstream in(path);
   if (!in) throw OutputError(path + ": cannot open (" + std::strerror(errno) + ")");
-  std::string line, first_row;
+  std::string line;
   if (!std::getline(in, line) || Trim(line).empty()) {
     throw OutputError(path + ": no header row; expected the log.csv columns (t, ee/x, ...)");
   }
-  if (!std::getline(in, first_row) || Trim(first_row).empty()) {
+  if (!std::getline(in, *first_row) || Trim(*first_row).empty()) {
     throw OutputError(path + ": no data rows; expected one row per logged tick");
   }
   std::vector<std::string> names;
@@ -89,25 +85,8 @@ class LogColumns {
     }
   }
 
-  /// "N", the column number of a required column, for a `using` entry.
-  std::string operator()(const std::string& name) const { return std::to_string(Find(name)); }
-
-  /// "(sqrt(a**2+b**2+c**2))" of the columns `names` (three of them).
-  std::string Norm(const std::vector<std::string>& names) const {
-    std::string sum;
-    for (const std::string& name : names) sum += (sum.empty() ? "$" : "+$") + (*this)(name) + "**2";
-    return "(sqrt(" + sum + "))";
-  }
-
-  /// |group − minus| from group/x|y|z and minus/x|y|z.
-  std::string NormOfDifference(const std::string& group, const std::string& minus) const {
-    std::string sum;
-    for (const char* axis : {"/x", "/y", "/z"}) {
-      sum += (sum.empty() ? "($" : "+($") + (*this)(group + axis) + "-$" + (*this)(minus + axis) +
-             ")**2";
-    }
-    return "(sqrt(" + sum + "))";
-  }
+  /// The 0-based column of a required column.
+  int Index(const std::string& name) const { return Find(name) - 1; }
 
  private:
   int Find(const std::string& name) const {
@@ -134,72 +113,337 @@ std::vector<std::string> RequiredColumns(const std::vector<std::string>& joints)
   return required;
 }
 
-// the ticks in contact (datablock column `in_column` = 1) as a band over the whole panel height
-std::string ContactShading(int in_column) {
-  return "$d using 1:(column(" + std::to_string(in_column) +
-         ") > 0.5 ? 1 : 0) axes x1y2 with filledcurves x1 fs transparent solid 0.5 noborder "
-         "lc rgb '#fdd0a2' title 'in contact', \\\n";
+// the plot area's horizontal extent [px] of the time plots, as gnuplot drew it before these
+// margins were fixed in pixels ("set lmargin 12", "set rmargin 24": 8 px a character in
+// pngcairo's Sans 10); fixed so the pixel column of every sample is known (PixelColumnDecimator)
+constexpr double kLeftMarginPx = 96.0;
+constexpr double kRightMarginPx = 192.0;
+// joints.png: "set multiplot layout 3,2 margins 0.07,0.98,... spacing 0.08,..." (screen fractions)
+constexpr double kJointsLeft = 0.07;
+constexpr double kJointsRight = 0.98;
+constexpr double kJointsSpacing = 0.08;
+
+// a panel's plot area across the image [px], as gnuplot maps screen fractions (0 .. width − 1)
+struct PanelX {
+  double left_px;
+  double right_px;
+};
+
+PanelX TimePanel(int width_px) {
+  const double last = width_px - 1.0;
+  double left = kLeftMarginPx, right = kRightMarginPx;
+  // a very small image (under 360 px): the margins shrink so the plot keeps a fifth of it
+  if (left + right > 0.8 * last) {
+    const double scale = 0.8 * last / (left + right);
+    left *= scale;
+    right *= scale;
+  }
+  return {left, last - right};
 }
 
-PlotJob TrackingPlot(const LogColumns& log) {
-  PlotJob job{"tracking.png", "", ""};
-  job.table_using = log("t");
-  for (const char* group : {"target", "expected", "ee"}) {
-    for (const char* axis : {"/x", "/y", "/z"}) {
-      job.table_using += ":" + log(group + std::string(axis));
+PanelX JointPanel(int width_px, int column) {
+  const double last = width_px - 1.0;
+  const double w = (kJointsRight - kJointsLeft - kJointsSpacing) / 2.0;
+  const double left = kJointsLeft + column * (w + kJointsSpacing);
+  return {left * last, (left + w) * last};
+}
+
+// shortest text that reads back to the same double (std::to_chars), "NaN" for a gap
+void AppendNumber(double value, std::string* out) {
+  if (std::isnan(value)) {
+    *out += "NaN";
+    return;
+  }
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof(text), value);
+  out->append(text, result.ptr);
+}
+
+// one plotted series: every sample, or M4 per pixel column of its panel
+class Series {
+ public:
+  Series(std::string block, PlotResolution resolution, double t_first, double t_last, PanelX x)
+      : block_(std::move(block)),
+        every_sample_(resolution == PlotResolution::kEverySample),
+        decimator_(t_first, t_last, x.left_px, x.right_px) {}
+
+  void Add(double t, double value) {
+    if (every_sample_) {
+      samples_.push_back({t, value});
+    } else {
+      decimator_.Add(t, value);
     }
   }
-  job.table_using += ":" + log("contact/in");
+
+  const std::string& block() const { return block_; }
+
+  /// The datablock "<block> << EOD", a "t value" line per point, "EOD".
+  void AppendBlock(std::string* out) const {
+    *out += block_ + " << EOD\n";
+    for (const SeriesDecimator::Point& p : every_sample_ ? samples_ : decimator_.Points()) {
+      AppendNumber(p.t, out);
+      *out += ' ';
+      AppendNumber(p.value, out);
+      *out += '\n';
+    }
+    *out += "EOD\n";
+  }
+
+ private:
+  std::string block_;
+  bool every_sample_;
+  PixelColumnDecimator decimator_;
+  std::vector<SeriesDecimator::Point> samples_;
+};
+
+// a 0/1 series (contact/in) drawn as a filled band: every sample where the value changes and
+// the one before it, and the first and last (the band's outline exactly: the samples left out
+// lie on a straight edge between two kept ones); M4 per pixel column when it changes more than
+// twice a pixel column on average (a chattering contact)
+class StepSeries {
+ public:
+  StepSeries(std::string block, PlotResolution resolution, double t_first, double t_last,
+             PanelX x)
+      : series_(std::move(block), resolution, t_first, t_last, x),
+        every_sample_(resolution == PlotResolution::kEverySample),
+        max_points_(4 * static_cast<std::size_t>(x.right_px - x.left_px + 2.0)) {}
+
+  void Add(double t, double value) {
+    series_.Add(t, value);
+    if (every_sample_ || overflow_) return;
+    const SeriesDecimator::Point p{t, value};
+    if (!have_last_) {
+      points_.push_back(p);
+    } else if (!(value == last_.value)) {  // a change (or a NaN)
+      if (points_.back().t != last_.t) points_.push_back(last_);
+      points_.push_back(p);
+    }
+    last_ = p;
+    have_last_ = true;
+    if (points_.size() > max_points_) {
+      overflow_ = true;
+      points_.clear();
+    }
+  }
+
+  void AppendBlock(const std::string& block, std::string* out) const {
+    if (every_sample_ || overflow_) {
+      series_.AppendBlock(out);
+      return;
+    }
+    *out += block + " << EOD\n";
+    std::vector<SeriesDecimator::Point> points = points_;
+    if (have_last_ && points.back().t != last_.t) points.push_back(last_);
+    for (const SeriesDecimator::Point& p : points) {
+      AppendNumber(p.t, out);
+      *out += ' ';
+      AppendNumber(p.value, out);
+      *out += '\n';
+    }
+    *out += "EOD\n";
+  }
+
+ private:
+  Series series_;
+  bool every_sample_;
+  std::size_t max_points_;
+  bool overflow_{false};
+  bool have_last_{false};
+  SeriesDecimator::Point last_{};
+  std::vector<SeriesDecimator::Point> points_;
+};
+
+// the log's first and last t, from its first data row and its last line
+std::pair<double, double> TimeRange(const std::string& path, const std::string& first_row) {
+  const auto first_number = [](const std::string& row) {
+    double t = std::numeric_limits<double>::quiet_NaN();
+    const char* begin = row.data();
+    const char* end = begin + row.size();
+    while (begin < end && *begin == ' ') ++begin;
+    std::from_chars(begin, end, t);
+    return t;
+  };
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  constexpr std::streamoff kTail = 1 << 16;  // a row is at most a few kB
+  const std::streamoff from = size > kTail ? size - kTail : 0;
+  std::string tail(static_cast<std::size_t>(size - from), '\0');
+  in.seekg(from);
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  while (!tail.empty() && (tail.back() == '\n' || tail.back() == '\r' || tail.back() == ' ')) {
+    tail.pop_back();
+  }
+  const std::size_t newline = tail.rfind('\n');
+  const std::string last = newline == std::string::npos ? tail : tail.substr(newline + 1);
+  return {first_number(first_row), first_number(last)};
+}
+
+// every series the four plots draw, filled from the log in one pass
+class PlotData {
+ public:
+  PlotData(const LogColumns& log, const std::vector<std::string>& joints, const PlotSpec& spec,
+           PlotResolution resolution, double t_first, double t_last)
+      : contact_("$contact", resolution, t_first, t_last, TimePanel(spec.width_px)) {
+    const PanelX wide = TimePanel(spec.width_px);
+    const auto add = [&](const std::string& block, PanelX x) {
+      series_.emplace_back(block, resolution, t_first, t_last, x);
+    };
+    for (const char* group : {"target", "expected", "ee"}) {
+      for (const char* axis : {"x", "y", "z"}) {
+        add("$" + std::string(group) + "_" + axis, wide);
+        columns_.push_back({log.Index(group + std::string("/") + axis)});
+      }
+    }
+    add("$error_target", wide);
+    add("$error_expected", wide);
+    add("$contact_force", wide);
+    add("$feedback", wide);
+    add("$feedback_raw", wide);
+    for (const char* group : {"q", "q_cmd"}) {
+      for (int i = 0; i < kNumArmJoints; ++i) {
+        add("$" + std::string(group) + "_" + std::to_string(i), JointPanel(spec.width_px, i % 2));
+        columns_.push_back({log.Index(group + std::string("/") + joints[static_cast<std::size_t>(i)])});
+      }
+    }
+    for (const char* name :
+         {"target/x", "target/y", "target/z", "expected/x", "expected/y", "expected/z", "ee/x",
+          "ee/y", "ee/z", "contact/fx", "contact/fy", "contact/fz", "feedback/x", "feedback/y",
+          "feedback/z", "feedback_raw/x", "feedback_raw/y", "feedback_raw/z"}) {
+      vectors_.push_back(log.Index(name));
+    }
+    t_ = log.Index("t");
+    in_ = log.Index("contact/in");
+  }
+
+  /// Reads every data row of the log (after its header) into the series.
+  void Read(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    std::getline(in, line);  // the header
+    std::vector<const char*> fields;
+    std::vector<double> v(6);
+    while (std::getline(in, line)) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      fields.clear();
+      fields.push_back(line.data());
+      for (std::size_t i = 0; i < line.size(); ++i) {
+        if (line[i] == ',') fields.push_back(line.data() + i + 1);
+      }
+      const char* end = line.data() + line.size();
+      const auto at = [&](int column) {
+        double value = std::numeric_limits<double>::quiet_NaN();
+        if (column < static_cast<int>(fields.size())) {
+          const char* begin = fields[static_cast<std::size_t>(column)];
+          const char* stop =
+              column + 1 < static_cast<int>(fields.size()) ? fields[column + 1] - 1 : end;
+          while (begin < stop && *begin == ' ') ++begin;
+          if (std::from_chars(begin, stop, value).ec != std::errc()) {
+            value = std::numeric_limits<double>::quiet_NaN();
+          }
+        }
+        return value;
+      };
+      const double t = at(t_);
+      std::size_t s = 0;
+      for (int i = 0; i < 9; ++i) series_[s++].Add(t, at(columns_[i]));
+      double vec[18];
+      for (int i = 0; i < 18; ++i) vec[i] = at(vectors_[static_cast<std::size_t>(i)]);
+      const auto norm = [](double x, double y, double z) { return std::sqrt(x * x + y * y + z * z); };
+      // |target − ee|, |expected − ee| (target 0..2, expected 3..5, ee 6..8)
+      series_[s++].Add(t, norm(vec[0] - vec[6], vec[1] - vec[7], vec[2] - vec[8]));
+      series_[s++].Add(t, norm(vec[3] - vec[6], vec[4] - vec[7], vec[5] - vec[8]));
+      series_[s++].Add(t, norm(vec[9], vec[10], vec[11]));
+      series_[s++].Add(t, norm(vec[12], vec[13], vec[14]));
+      series_[s++].Add(t, norm(vec[15], vec[16], vec[17]));
+      for (std::size_t i = 9; i < columns_.size(); ++i) series_[s++].Add(t, at(columns_[i]));
+      contact_.Add(t, at(in_));
+    }
+  }
+
+  /// The datablocks `commands` draw from ("$name using").
+  std::string Blocks(const std::string& commands) const {
+    std::string out;
+    for (const Series& series : series_) {
+      if (commands.find(series.block() + " using") != std::string::npos) series.AppendBlock(&out);
+    }
+    if (commands.find("$contact using") != std::string::npos) contact_.AppendBlock("$contact", &out);
+    return out;
+  }
+
+ private:
+  std::vector<Series> series_;
+  std::vector<int> columns_;  // 0-based columns of the 9 tracking and 12 joint series
+  std::vector<int> vectors_;  // 0-based columns of the 18 vector components
+  int t_{0};
+  int in_{0};
+  StepSeries contact_;
+};
+
+// one PNG: its file and the commands that draw it from PlotData's datablocks
+struct PlotJob {
+  std::string file;
+  std::string commands;
+};
+
+std::string Short(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3g", value);
+  return text;
+}
+
+// the ticks in contact as a band over the whole panel height
+std::string ContactShading() {
+  return "$contact using 1:($2 > 0.5 ? 1 : 0) axes x1y2 with filledcurves x1 fs transparent solid "
+         "0.5 noborder lc rgb '#fdd0a2' title 'in contact', \\\n";
+}
+
+PlotJob TrackingPlot() {
+  PlotJob job{"tracking.png", ""};
   std::string& c = job.commands;
   c += "set multiplot layout 3,1 title 'Tracking: end effector vs target (robot base frame)' "
        "font ',13'\n";
-  const char* axes[] = {"x", "y", "z"};
-  for (int i = 0; i < 3; ++i) {
-    const std::string axis = axes[i];
+  for (const std::string axis : {"x", "y", "z"}) {
     c += "set ylabel '" + axis + " [m]'\n";
-    c += "plot " + ContactShading(11);
-    c += "  $d using 1:" + std::to_string(2 + i) +
-         " with lines lw 1.5 lc rgb '#000000' title 'target/" + axis + "', \\\n";
-    c += "  $d using 1:" + std::to_string(5 + i) +
-         " with lines dt 2 lw 1.5 lc rgb '#2ca02c' title 'expected/" + axis + "', \\\n";
-    c += "  $d using 1:" + std::to_string(8 + i) +
-         " with lines lw 1.5 lc rgb '#1f77b4' title 'ee/" + axis + " (measured)'\n";
+    c += "plot " + ContactShading();
+    c += "  $target_" + axis + " using 1:2 with lines lw 1.5 lc rgb '#000000' title 'target/" +
+         axis + "', \\\n";
+    c += "  $expected_" + axis +
+         " using 1:2 with lines dt 2 lw 1.5 lc rgb '#2ca02c' title 'expected/" + axis + "', \\\n";
+    c += "  $ee_" + axis + " using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title 'ee/" + axis +
+         " (measured)'\n";
   }
   c += "unset multiplot\n";
   return job;
 }
 
-PlotJob TrackingErrorPlot(const LogColumns& log, const PlotSpec& spec) {
-  PlotJob job{"tracking_error.png", "", ""};
-  job.table_using = log("t") + ":" + log.NormOfDifference("target", "ee") + ":" +
-                    log.NormOfDifference("expected", "ee") + ":" + log("contact/in");
+PlotJob TrackingErrorPlot(const PlotSpec& spec) {
+  PlotJob job{"tracking_error.png", ""};
   std::string& c = job.commands;
   c += "set title 'Tracking error (|expected - ee| is what the coupling sees)' font ',13'\n";
   c += "set ylabel 'error [m]'\nset yrange [0:*]\n";
-  c += "plot " + ContactShading(4);
-  c += "  $d using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title '|target - ee|', \\\n";
-  c += "  $d using 1:3 with lines lw 1.5 lc rgb '#2ca02c' title '|expected - ee|', \\\n";
+  c += "plot " + ContactShading();
+  c += "  $error_target using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title '|target - ee|', \\\n";
+  c += "  $error_expected using 1:2 with lines lw 1.5 lc rgb '#2ca02c' title '|expected - ee|', "
+       "\\\n";
   c += "  " + GnuplotNumber(spec.deadband_m) +
        " with lines dt 2 lw 2 lc rgb '#d62728' title 'deadband " + Short(spec.deadband_m) + " m'\n";
   return job;
 }
 
-PlotJob ForcePlot(const LogColumns& log, const PlotSpec& spec) {
-  PlotJob job{"force.png", "", ""};
-  job.table_using = log("t") + ":" + log.Norm({"contact/fx", "contact/fy", "contact/fz"}) + ":" +
-                    log.Norm({"feedback/x", "feedback/y", "feedback/z"}) + ":" +
-                    log.Norm({"feedback_raw/x", "feedback_raw/y", "feedback_raw/z"}) + ":" +
-                    log("contact/in");
+PlotJob ForcePlot(const PlotSpec& spec) {
+  PlotJob job{"force.png", ""};
   std::string& c = job.commands;
   c += "set multiplot layout 2,1 title 'Contact force and force feedback' "
        "font ',13'\n";
   c += "set yrange [0:*]\nset ylabel 'contact force [N]'\n";
-  c += "plot " + ContactShading(5);
-  c += "  $d using 1:2 with lines lw 1.5 lc rgb '#000000' title '|contact/f|'\n";
+  c += "plot " + ContactShading();
+  c += "  $contact_force using 1:2 with lines lw 1.5 lc rgb '#000000' title '|contact/f|'\n";
   c += "set ylabel 'feedback [N]'\n";
-  c += "plot " + ContactShading(5);
-  c += "  $d using 1:4 with lines dt 2 lw 1.5 lc rgb '#9467bd' title '|feedback_raw|', \\\n";
-  c += "  $d using 1:3 with lines lw 1.5 lc rgb '#1f77b4' title '|feedback|', \\\n";
+  c += "plot " + ContactShading();
+  c += "  $feedback_raw using 1:2 with lines dt 2 lw 1.5 lc rgb '#9467bd' title "
+       "'|feedback_raw|', \\\n";
+  c += "  $feedback using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title '|feedback|', \\\n";
   c += "  " + GnuplotNumber(spec.max_force_n) +
        " with lines dt 2 lw 2 lc rgb '#d62728' title 'saturation " + Short(spec.max_force_n) +
        " N'\n";
@@ -207,24 +451,20 @@ PlotJob ForcePlot(const LogColumns& log, const PlotSpec& spec) {
   return job;
 }
 
-PlotJob JointsPlot(const LogColumns& log, const std::vector<std::string>& joints,
-                   const PlotSpec& spec) {
-  PlotJob job{"joints.png", "", ""};
-  job.table_using = log("t");
-  for (const std::string& joint : joints) job.table_using += ":" + log("q/" + joint);
-  for (const std::string& joint : joints) job.table_using += ":" + log("q_cmd/" + joint);
+PlotJob JointsPlot(const std::vector<std::string>& joints, const PlotSpec& spec) {
+  PlotJob job{"joints.png", ""};
   std::string& c = job.commands;
   // fixed margins leave a row under the title for the one legend all six panels share
-  c += "set multiplot layout 3,2 margins 0.07,0.98,0.07,0.89 spacing 0.08,0.09 "
-       "title 'Joints: measured q, commanded q_cmd and the joint limits' font ',13'\n";
+  c += "set multiplot layout 3,2 margins " + GnuplotNumber(kJointsLeft) + "," +
+       GnuplotNumber(kJointsRight) + ",0.07,0.89 spacing " + GnuplotNumber(kJointsSpacing) +
+       ",0.09 title 'Joints: measured q, commanded q_cmd and the joint limits' font ',13'\n";
   c += "set key at screen 0.5,0.935 center center horizontal maxcols 3 width -3\n";
   for (int i = 0; i < kNumArmJoints; ++i) {
     const std::string& joint = joints[static_cast<std::size_t>(i)];
+    const std::string n = std::to_string(i);
     c += "set ylabel " + GnuplotQuoted(joint + " [rad]") + "\n";
-    c += "plot $d using 1:" + std::to_string(2 + i) +
-         " with lines lw 1.5 lc rgb '#1f77b4' title 'q (measured)', \\\n";
-    c += "  $d using 1:" + std::to_string(2 + kNumArmJoints + i) +
-         " with lines dt 2 lw 1.5 lc rgb '#ff7f0e' title 'q_cmd', \\\n";
+    c += "plot $q_" + n + " using 1:2 with lines lw 1.5 lc rgb '#1f77b4' title 'q (measured)', \\\n";
+    c += "  $q_cmd_" + n + " using 1:2 with lines dt 2 lw 1.5 lc rgb '#ff7f0e' title 'q_cmd', \\\n";
     c += "  " + GnuplotNumber(spec.lower_rad[i]) +
          " with lines lw 1.5 lc rgb '#d62728' title 'limits', \\\n";
     c += "  " + GnuplotNumber(spec.upper_rad[i]) + " with lines lw 1.5 lc rgb '#d62728' notitle\n";
@@ -234,22 +474,57 @@ PlotJob JointsPlot(const LogColumns& log, const std::vector<std::string>& joints
   return job;
 }
 
-std::string Script(const std::string& log_csv_path, const std::string& partial_path,
-                   const PlotJob& job, const PlotSpec& spec) {
-  std::string s;
-  s += GnuplotPngTerminal(spec.width_px, spec.height_px);
-  // one pass over log.csv into the datablock $d, then every panel plots from memory
-  s += "set datafile separator comma\nset datafile columnheaders\n";
-  s += "set table $d\nplot " + GnuplotQuoted(log_csv_path) + " using " + job.table_using +
-       " with table\nunset table\n";
-  s += "set datafile separator whitespace\nset datafile nocolumnheaders\n";
+// the axes of every panel drawn so far, one line per panel, for PlotDrawing::print_axes
+std::string PrintAxes(const std::string& file) {
+  return "print sprintf('axes %s %.17g %.17g %.17g %.17g %.17g %.17g', " + GnuplotQuoted(file) +
+         ", GPVAL_X_MIN, GPVAL_X_MAX, GPVAL_Y_MIN, GPVAL_Y_MAX, GPVAL_TERM_XMIN, "
+         "GPVAL_TERM_XMAX)\n";
+}
+
+// the commands of one plot into `partial_path`, after `reset` (datablocks stay)
+std::string Script(const std::string& partial_path, const PlotJob& job, const PlotSpec& spec,
+                   const PlotDrawing& drawing) {
+  const PanelX wide = TimePanel(spec.width_px);
+  const double last = spec.width_px - 1.0;
+  std::string s = "reset\n" + GnuplotFileMarker(partial_path);
   s += "set output " + GnuplotQuoted(partial_path) + "\n";
   s += "set grid\nset autoscale xfix\nset xlabel 't [s]'\n";
-  s += "set key outside right top\nset lmargin 12\nset rmargin 24\n";
+  s += "set key outside right top\n";
+  s += "set lmargin at screen " + GnuplotNumber(wide.left_px / last) + "\n";
+  s += "set rmargin at screen " + GnuplotNumber(wide.right_px / last) + "\n";
   s += "set y2range [0:1]\nunset y2tics\n";
-  s += job.commands;
+  std::string commands = job.commands;
+  if (drawing.print_axes) {
+    // after every panel's plot command (its last line ends without a continuation)
+    std::string with_axes;
+    std::size_t start = 0;
+    bool continued = false;
+    while (start < commands.size()) {
+      const std::size_t end = commands.find('\n', start);
+      const std::string line = commands.substr(start, end - start);
+      with_axes += line + "\n";
+      const bool plot = line.rfind("plot ", 0) == 0;
+      if ((plot || continued) && line.back() != '\\') with_axes += PrintAxes(job.file);
+      continued = (plot || continued) && line.back() == '\\';
+      start = end + 1;
+    }
+    commands = with_axes;
+  }
+  s += commands;
   s += "unset output\n";
   return s;
+}
+
+void WriteScript(const std::string& path, const std::string& text) {
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (file == nullptr) {
+    throw OutputError(path + ": cannot create (" + std::strerror(errno) + ")");
+  }
+  const bool written = std::fwrite(text.data(), 1, text.size(), file) == text.size();
+  const int error = errno;
+  if (std::fclose(file) != 0 || !written) {
+    throw OutputError(path + ": write failed (" + std::strerror(written ? errno : error) + ")");
+  }
 }
 
 bool InRange(double value, double lo, double hi) { return value >= lo && value <= hi; }
@@ -275,48 +550,122 @@ std::vector<std::string> PlotFileNames() {
   return {"tracking.png", "tracking_error.png", "force.png", "joints.png"};
 }
 
-void WritePlots(const std::string& log_csv_path, const std::string& plots_dir, const PlotSpec& spec,
-                const std::function<bool()>& cancelled) {
+RunPlots::RunPlots(const PlotSpec& spec, const PlotDrawing& drawing)
+    : spec_(spec), drawing_(drawing) {
   if (const std::string error = spec.Validate(); !error.empty()) {
     throw std::invalid_argument("PlotSpec: " + error);
   }
+  // the terminal, and a plot with text into /dev/null: gnuplot's libraries, cairo and the fonts
+  // are loaded while the run goes on
+  // (a small image: its PNG costs nothing to encode)
+  const std::string warm_up = GnuplotPngTerminal(64, 64) +
+                              "set output '/dev/null'\nset title 'warm-up'\nplot 0 title 'x'\n"
+                              "unset output\nreset\n" +
+                              GnuplotPngTerminal(spec.width_px, spec.height_px);
+  for (std::size_t p = 0; p < kGnuplotProcesses; ++p) {
+    processes_.push_back(std::make_unique<GnuplotProcess>("plots", warm_up));
+  }
+}
+
+RunPlots::~RunPlots() {
+  // Prepare uses the members
+  if (preparing_.valid()) preparing_.wait();
+}
+
+void RunPlots::Start(const std::string& log_csv_path, const std::string& plots_dir) {
+  // the log is read beside the caller's next work (the report reads it too, on the other core)
+  preparing_ = std::async(std::launch::async, [this, log_csv_path, plots_dir] {
+    Prepare(log_csv_path, plots_dir);
+  });
+}
+
+void RunPlots::Prepare(const std::string& log_csv_path, const std::string& plots_dir) {
   for (const std::string* path : {&log_csv_path, &plots_dir}) {
     if (path->find('\n') != std::string::npos) {
       throw OutputError(*path + ": a path with a newline cannot be passed to gnuplot");
     }
   }
-  const LogColumns log(log_csv_path, ReadHeader(log_csv_path));
+  std::string first_row;
+  const LogColumns log(log_csv_path, ReadHeader(log_csv_path, &first_row));
   const std::vector<std::string> joints = log.Joints();
   log.Require(RequiredColumns(joints));
-  const std::vector<PlotJob> jobs{TrackingPlot(log), TrackingErrorPlot(log, spec),
-                                  ForcePlot(log, spec), JointsPlot(log, joints, spec)};
+  const std::vector<PlotJob> jobs{TrackingPlot(), TrackingErrorPlot(spec_), ForcePlot(spec_),
+                                  JointsPlot(joints, spec_)};
+  // one pass over the log, every series decimated to its pixel columns as it is read
+  const auto [t_first, t_last] = TimeRange(log_csv_path, first_row);
+  PlotData data(log, joints, spec_, drawing_.resolution, t_first, t_last);
+  data.Read(log_csv_path);
 
   CreateDirectories(plots_dir);
   // draw every plot under its partial name first, so a failure leaves no new plot at all
-  // (one gnuplot per plot, all at once: most of their time is reading the CSV)
-  PartialFiles partials;
-  std::vector<std::future<void>> running;
   for (const PlotJob& job : jobs) {
-    const std::string path = plots_dir + "/" + job.file;
-    partials.Add(path + kPartialSuffix);
-    running.push_back(
-        std::async(std::launch::async, [&log_csv_path, &spec, &job, path, &cancelled] {
-          RunGnuplot(Script(log_csv_path, path + kPartialSuffix, job, spec), path, cancelled);
-        }));
+    paths_.push_back(plots_dir + "/" + job.file);
+    pngs_.Add(paths_.back() + kPartialSuffix);
+  }
+  // the plots split between the gnuplots in order, about the same drawing time each
+  // (tracking + tracking_error, force + joints)
+  const std::size_t per_process = (jobs.size() + processes_.size() - 1) / processes_.size();
+  for (std::size_t p = 0; p < processes_.size(); ++p) {
+    const std::size_t begin = std::min(jobs.size(), p * per_process);
+    const std::size_t end = std::min(jobs.size(), begin + per_process);
+    if (begin == end) continue;
+    std::string commands;
+    for (std::size_t j = begin; j < end; ++j) commands += jobs[j].commands;
+    std::string script = data.Blocks(commands);
+    for (std::size_t j = begin; j < end; ++j) {
+      script += Script(paths_[j] + kPartialSuffix, jobs[j], spec_, drawing_);
+    }
+    // gnuplot reads its stdin a byte at a time (1.1 MB of datablocks: 1.1 million read calls,
+    // 1.5 s of system time) but a file it loads through stdio: each script goes to a file
+    // beside the plots
+    const std::string file =
+        plots_dir + "/.gnuplot-" + std::to_string(p) + ".gp" + kPartialSuffix;
+    scripts_.Add(file);
+    script_files_.push_back(file);
+    WriteScript(file, script);
+    processes_[p]->set_file(paths_[begin]);
+    processes_[p]->Send("load " + GnuplotQuoted(file) + "\n");
+    started_.push_back(p);
+  }
+}
+
+std::string RunPlots::Finish(const std::function<bool()>& cancelled) {
+  if (preparing_.valid()) preparing_.get();  // its errors (the log, the folder) first
+  std::vector<std::future<std::string>> running;
+  for (const std::size_t p : started_) {
+    running.push_back(std::async(std::launch::async, [this, &cancelled, p] {
+      return processes_[p]->Finish("", cancelled);
+    }));
   }
   std::exception_ptr failure;
-  for (std::future<void>& plot : running) {
+  std::string axes;
+  for (std::future<std::string>& plot : running) {
     try {
-      plot.get();
+      const std::string output = plot.get();
+      for (std::size_t start = 0; start < output.size();) {
+        std::size_t end = output.find('\n', start);
+        if (end == std::string::npos) end = output.size();
+        if (output.compare(start, 5, "axes ") == 0) axes += output.substr(start, end - start) + "\n";
+        start = end + 1;
+      }
     } catch (...) {
       if (!failure) failure = std::current_exception();
     }
   }
+  // every gnuplot has exited: their scripts go now, before the folder is swapped in
+  for (const std::string& file : script_files_) std::remove(file.c_str());
   if (failure) std::rethrow_exception(failure);
-  std::vector<std::string> paths;
-  for (const PlotJob& job : jobs) paths.push_back(plots_dir + "/" + job.file);
-  RenamePartialsIntoPlace(paths);
-  partials.Release();
+  RenamePartialsIntoPlace(paths_);
+  pngs_.Release();
+  return axes;
+}
+
+std::string WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
+                       const PlotSpec& spec, const std::function<bool()>& cancelled,
+                       const PlotDrawing& drawing) {
+  RunPlots plots(spec, drawing);
+  plots.Start(log_csv_path, plots_dir);
+  return plots.Finish(cancelled);
 }
 
 }  // namespace teleop::app

@@ -12,6 +12,8 @@
 /// Needs `gnuplot` (Debian gnuplot-nox, 5.4 or later, pngcairo terminal) on PATH.
 
 #include <functional>
+#include <future>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,28 @@ struct PlotSpec {
   std::string Validate() const;
 };
 
+/// Which samples WritePlots draws.
+enum class PlotResolution {
+  /// Per series its first, lowest, highest and last sample of every pixel column of its panel
+  /// (app/report/series_decimation.h, PixelColumnDecimator): every peak is drawn, and gnuplot
+  /// reads at most four points per pixel column whatever the run's length; the contact band
+  /// keeps every change of contact/in exactly (M4 as well when it changes more than twice a pixel
+  /// column on average).
+  kPixelColumns,
+  /// Every logged sample: the reference the decimated plots are compared with (tests).
+  kEverySample,
+};
+
+/// How WritePlots draws (the defaults are what `teleop run` does).
+struct PlotDrawing {
+  PlotResolution resolution{PlotResolution::kPixelColumns};
+  /// gnuplot prints, after each panel, "axes <file> <x_min> <x_max> <y_min> <y_max> <left_px>
+  /// <right_px>" (GPVAL_X_MIN, GPVAL_X_MAX, GPVAL_Y_MIN, GPVAL_Y_MAX, GPVAL_TERM_XMIN,
+  /// GPVAL_TERM_XMAX: the ranges it chose and the plot area across the image, in pixels); WritePlots
+  /// returns these lines, in panel order per gnuplot process.
+  bool print_axes{false};
+};
+
 /// The files WritePlots writes into its directory, in the order it writes them.
 std::vector<std::string> PlotFileNames();
 
@@ -49,7 +73,50 @@ std::vector<std::string> PlotFileNames();
 /// or lacks a column, if gnuplot is missing or fails, or if a plot cannot be moved into place;
 /// no "*.partial" file is left behind. `cancelled` (optional) is asked every 20 ms while gnuplot
 /// draws: once it returns true, gnuplot is stopped and PlotsCancelled thrown, leaving no new plot.
-void WritePlots(const std::string& log_csv_path, const std::string& plots_dir, const PlotSpec& spec,
-                const std::function<bool()>& cancelled = {});
+///
+/// The log is read once, streaming (memory O(width_px), whatever its length); its first and last
+/// t span every time plot's x axis, the plot area of the time plots is fixed at 96 px from the
+/// left and 192 px from the right edge (the legend's room), and gnuplot draws the plots in two
+/// processes at once from the series as datablocks (shortest round-trip numbers). Returns the
+/// lines PlotDrawing::print_axes asks for ("" without).
+std::string WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
+                       const PlotSpec& spec, const std::function<bool()>& cancelled = {},
+                       const PlotDrawing& drawing = {});
+
+/// WritePlots in two steps around other work, with its gnuplots started before the log is
+/// complete: construct it when the run starts (two gnuplots start and load their terminal and
+/// fonts while the run goes on), Start once log.csv is complete, Finish when the plots are due.
+/// Destroyed before Finish returned, it kills its gnuplots and removes every "*.partial" file.
+class RunPlots {
+ public:
+  /// Throws std::invalid_argument if spec.Validate() fails. A gnuplot that cannot start is
+  /// thrown by Finish (as WritePlots throws it).
+  explicit RunPlots(const PlotSpec& spec, const PlotDrawing& drawing = {});
+  RunPlots(const RunPlots&) = delete;
+  RunPlots& operator=(const RunPlots&) = delete;
+  ~RunPlots();
+
+  /// Reads the log and hands the plots to gnuplot, on a thread of its own: returns at once.
+  /// Finish throws what WritePlots throws for the log and the folder.
+  void Start(const std::string& log_csv_path, const std::string& plots_dir);
+
+  /// Waits for the plots Start began and renames them into place; returns and throws as
+  /// WritePlots (`cancelled` as there).
+  std::string Finish(const std::function<bool()>& cancelled = {});
+
+ private:
+  void Prepare(const std::string& log_csv_path, const std::string& plots_dir);
+
+  PlotSpec spec_;
+  PlotDrawing drawing_;
+  std::vector<std::size_t> started_;
+  std::vector<std::string> paths_;
+  std::vector<std::string> script_files_;
+  PartialFiles pngs_;     // renamed into place by Finish
+  PartialFiles scripts_;  // always removed
+  std::future<void> preparing_;
+  // last, so destroyed first: no gnuplot still writes when the partial files are removed
+  std::vector<std::unique_ptr<GnuplotProcess>> processes_;
+};
 
 }  // namespace teleop::app

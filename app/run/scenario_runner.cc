@@ -483,6 +483,12 @@ RunResult WriteRun(const Scenario& scenario, const RunOptions& options, std::str
   // it, and an unpaced run ends sooner with it on another core (tests/bench/mcap_bench.sh)
   if (mcap) mcap->WriteInBackground();
 
+  // the plots' gnuplots start now and load their libraries and fonts while the run goes on
+  std::unique_ptr<RunPlots> plots;
+  if (log && options.plots && options.write_outputs) {
+    plots = std::make_unique<RunPlots>(PlotSpecOf(scenario, *model));
+  }
+
   // the run: one session, its sinks in summary order
   Session session(model, PacingOf(options));
   // a loop on the wall clock must not wait for the disk
@@ -600,15 +606,9 @@ RunResult WriteRun(const Scenario& scenario, const RunOptions& options, std::str
     if (log) log->Commit();
     WriteFileAtomically(dir + "/scenario.resolved.yaml", ResolvedYaml(scenario));
     WriteFileAtomically(dir + "/summary.json", SummaryJson(scenario, result));
-    if (log && options.plots && !abandoning()) {
-      try {
-        WritePlots(dir + "/log.csv", dir + "/plots", PlotSpecOf(scenario, *model), abandoning);
-      } catch (const PlotsCancelled&) {
-        // a second signal: no plots for this run
-        std::error_code error;
-        if (fs::is_empty(dir + "/plots", error)) fs::remove(dir + "/plots", error);
-      }
-    }
+    // the plots drawn while the report is written (it does not show them)
+    const bool plotting = plots && !abandoning();
+    if (plotting) plots->Start(dir + "/log.csv", dir + "/plots");
     // the report last, of what is in the folder now (an interrupted run's too; a second signal
     // drops it as it drops the plots)
     if (options.report && !abandoning()) {
@@ -616,6 +616,17 @@ RunResult WriteRun(const Scenario& scenario, const RunOptions& options, std::str
       report.run_dir = dir;
       report.plot = PlotSpecOf(scenario, *model);
       WriteRunReport(report);
+    }
+    if (plotting) {
+      try {
+        plots->Finish(abandoning);
+      } catch (const PlotsCancelled&) {
+        // a second signal: no plots for this run, and no report
+        plots.reset();
+        std::error_code error;
+        if (fs::is_empty(dir + "/plots", error)) fs::remove(dir + "/plots", error);
+        fs::remove(dir + "/report.html", error);
+      }
     }
     folder->Commit();
   }

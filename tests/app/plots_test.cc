@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -12,6 +13,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -162,6 +165,125 @@ TEST(PlotsTest, WritesEveryPlotAsAPngOfTheSpecSize) {
   }
   EXPECT_EQ(FilesEndingWith(plots, ".png").size(), kExpectedPlots.size());
   EXPECT_TRUE(FilesEndingWith(plots, ".partial").empty());
+}
+
+// "axes <file> <x_min> <x_max> <y_min> <y_max> <left_px> <right_px>" lines, by file, in order
+std::map<std::string, std::vector<std::vector<double>>> AxesByFile(const std::string& lines) {
+  std::map<std::string, std::vector<std::vector<double>>> axes;
+  std::istringstream in(lines);
+  std::string word, file;
+  while (in >> word >> file) {
+    EXPECT_EQ(word, "axes");
+    std::vector<double> values(6);
+    for (double& v : values) in >> v;
+    axes[file].push_back(values);
+  }
+  return axes;
+}
+
+TEST(PlotsTest, DecimatedPlotsHaveTheSizeAndAxesOfEverySampleAndTheOldPlotArea) {
+  // 6000 rows on a 480 px image (191 px of plot area: about 31 samples a pixel column), with
+  // single-sample spikes that set the y ranges: a plot that lost one would have other axes
+  const std::string dir = FreshDir("axes");
+  const std::vector<std::string> columns = LogColumns();
+  const int rows = 6000;
+  std::string csv = SyntheticLog(columns, rows);
+  std::vector<std::string> lines;
+  for (std::size_t start = 0; start < csv.size();) {
+    const std::size_t end = csv.find('\n', start);
+    lines.push_back(csv.substr(start, end - start));
+    start = end + 1;
+  }
+  const auto set = [&](int row, const std::string& name, double value) {
+    std::vector<std::string> fields;
+    std::string& line = lines[static_cast<std::size_t>(row) + 1];
+    for (std::size_t start = 0;;) {
+      const std::size_t comma = line.find(',', start);
+      fields.push_back(line.substr(start, comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    const auto at = std::find(columns.begin(), columns.end(), name) - columns.begin();
+    char number[32];
+    std::snprintf(number, sizeof(number), "%.17g", value);
+    fields[static_cast<std::size_t>(at)] = number;
+    line.clear();
+    for (std::size_t f = 0; f < fields.size(); ++f) line += (f ? "," : "") + fields[f];
+  };
+  set(1234, "ee/x", 0.7);
+  set(4321, "target/z", -0.9);
+  set(2999, "contact/fz", 42.0);
+  set(777, "feedback_raw/y", -7.5);
+  set(5001, "q/elbow", 2.5);
+  set(3333, "q_cmd/waist", -4.0);
+  csv.clear();
+  for (const std::string& line : lines) csv += line + "\n";
+  const std::string log = WriteLog(dir, csv);
+
+  PlotDrawing every;
+  every.resolution = PlotResolution::kEverySample;
+  every.print_axes = true;
+  PlotDrawing decimated;
+  decimated.print_axes = true;
+  const auto reference = AxesByFile(WritePlots(log, dir + "/every", SmallSpec(), {}, every));
+  const auto axes = AxesByFile(WritePlots(log, dir + "/decimated", SmallSpec(), {}, decimated));
+  // panels: tracking 3, tracking_error 1, force 2, joints 6
+  const std::map<std::string, std::size_t> panels{
+      {"tracking.png", 3}, {"tracking_error.png", 1}, {"force.png", 2}, {"joints.png", 6}};
+  ASSERT_EQ(reference.size(), panels.size());
+  for (const auto& [file, count] : panels) {
+    SCOPED_TRACE(file);
+    ASSERT_EQ(reference.at(file).size(), count);
+    ASSERT_EQ(axes.at(file).size(), count);
+    for (std::size_t p = 0; p < count; ++p) {
+      // the x and y ranges gnuplot chose, and the plot area, exactly
+      EXPECT_EQ(axes.at(file)[p], reference.at(file)[p]) << "panel " << p;
+    }
+    const std::vector<unsigned char> a = ReadBytes(dir + "/every/" + file);
+    const std::vector<unsigned char> b = ReadBytes(dir + "/decimated/" + file);
+    ASSERT_GE(a.size(), 24u);
+    ASSERT_GE(b.size(), 24u);
+    EXPECT_EQ(BigEndian32(a, 16), BigEndian32(b, 16));
+    EXPECT_EQ(BigEndian32(a, 20), BigEndian32(b, 20));
+  }
+  // the spikes are in the ranges (gnuplot extends them to a tic)
+  EXPECT_GE(axes.at("tracking.png")[0][3], 0.7);
+  EXPECT_LE(axes.at("tracking.png")[2][2], -0.9);
+  EXPECT_GE(axes.at("force.png")[0][3], 42.0);
+  EXPECT_GE(axes.at("joints.png")[2][3], 2.5);
+  EXPECT_LE(axes.at("joints.png")[0][2], -4.0);
+  // x: the log's first and last t
+  EXPECT_EQ(axes.at("tracking.png")[0][0], 0.0);
+  EXPECT_EQ(axes.at("tracking.png")[0][1], 0.001 * (rows - 1));
+  // the plot area where the decimation puts its pixel columns, and where the character margins
+  // of the plots before decimation put it ("set lmargin 12", "set rmargin 24": 8 px a character):
+  // 96 px from the left, 192 px from the right of pixel 479; joints' panels at their screen
+  // fractions of 479 px
+  for (const char* file : {"tracking.png", "tracking_error.png", "force.png"}) {
+    for (const std::vector<double>& panel : axes.at(file)) {
+      EXPECT_NEAR(panel[4], 96.0, 0.01) << file;
+      EXPECT_NEAR(panel[5], 479.0 - 192.0, 0.01) << file;
+    }
+  }
+  for (std::size_t p = 0; p < 6; ++p) {
+    const double left = p % 2 == 0 ? 0.07 : 0.565;
+    EXPECT_NEAR(axes.at("joints.png")[p][4], left * 479.0, 0.01) << p;
+    EXPECT_NEAR(axes.at("joints.png")[p][5], (left + 0.415) * 479.0, 0.01) << p;
+  }
+}
+
+TEST(PlotsTest, ADecimatedLogIsReadInFewPointsWhateverItsLength) {
+  // 60,000 rows: the scripts gnuplot reads hold at most 4 points a pixel column a series
+  const std::string dir = FreshDir("long");
+  const std::string log = WriteLog(dir, SyntheticLog(LogColumns(), 60000));
+  PlotDrawing drawing;
+  drawing.print_axes = true;
+  const auto axes = AxesByFile(WritePlots(log, dir + "/plots", SmallSpec(), {}, drawing));
+  EXPECT_EQ(axes.at("tracking.png")[0][1], 0.001 * 59999);
+  EXPECT_EQ(FilesEndingWith(dir + "/plots", ".png").size(), kExpectedPlots.size());
+  // no script or partial file is left beside the plots
+  EXPECT_TRUE(FilesEndingWith(dir + "/plots", ".partial").empty());
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir + "/plots"), fs::directory_iterator()), 4);
 }
 
 TEST(PlotsTest, MissingLogIsAnOutputErrorNamingIt) {
