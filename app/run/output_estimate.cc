@@ -33,9 +33,10 @@ constexpr double kVideoRewriteFactor = 2.0;
 // summary.json, scenario.resolved.yaml, plots/*.png (about 250 kB) and report.html (about 0.9 MB,
 // its series decimated to a fixed width whatever the run's length): a fixed allowance
 constexpr double kOtherBytes = 16e6;
-// gnuplot's peak memory per log row (app/report/plots.cc keeps the plotted columns in a
-// datablock): box_press at 40 s and 160 s of log peaked at 43.8 MB and 101.9 MB, 484 B a row
-constexpr double kPlotMemoryBytesPerRow = 600.0;
+// the plots' peak memory, whatever the log's length: app/report/plots.cc hands gnuplot at most
+// four points per pixel column of each series (PixelColumnDecimator), and its two gnuplots peaked
+// at 26.0-27.1 MB each for box_press at 8.5, 60 and 240 s of log
+constexpr double kPlotMemoryBytes = 64e6;
 // the disk must hold the estimate times this, plus kDiskSlackBytes
 constexpr double kDiskMargin = 1.1;
 constexpr double kDiskSlackBytes = 16e6;
@@ -75,7 +76,7 @@ OutputEstimate EstimateOutputs(const Scenario& scenario, const RunOptions& optio
     e.log_columns = log_columns;
     e.log_bytes = e.log_rows * static_cast<double>(log_columns) * kLogBytesPerValue;
     if (options.mcap) e.mcap_bytes = e.log_bytes * McapRatio(options.mcap_compression);
-    if (options.plots) e.memory_bytes = e.log_rows * kPlotMemoryBytesPerRow;
+    if (options.plots) e.memory_bytes = kPlotMemoryBytes;
   }
   // as RunScenario decides it
   const bool render = (options.render || scenario.render.enabled) && options.video && !options.view;
@@ -157,11 +158,10 @@ void CheckOutputsFit(const OutputEstimate& estimate, const std::string& out_dir,
   }
   if (memory_short) {
     message += std::string(disk_short ? "; and its " : "its ") + "plots would need about " +
-               FormatBytes(estimate.memory_bytes) + " of memory (gnuplot holds the " +
-               FormatCount(estimate.log_rows) + " log rows) and " +
+               FormatBytes(estimate.memory_bytes) + " of memory (two gnuplots) and " +
                FormatBytes(*available_memory_bytes) + " is available";
-    if (advice.empty()) advice = "log fewer rows (rates.log_every), shorten duration_s";
-    advice += ", pass --no-plots";
+    // a fixed amount: a shorter log would not make it smaller
+    advice += advice.empty() ? "pass --no-plots" : ", pass --no-plots";
   }
   // "a, b, c" -> "a, b or c"
   const std::size_t last = advice.rfind(", ");

@@ -9,9 +9,9 @@
 ///   video.mp4    render.fps · duration_s frames times a per-frame bound, twice (ffmpeg's
 ///                +faststart rewrites the file at the end)
 ///   the rest     summary.json, scenario.resolved.yaml, plots/*.png, report.html: a fixed allowance
-///   memory       the plots: gnuplot holds the plotted log columns in memory (app/report/plots.cc,
-///                "set table $d"); nothing else grows with the run (log, run.mcap, the report
-///                and the video stream to disk)
+///   memory       the plots: two gnuplots, a fixed amount whatever the log's length (they get at
+///                most four points per pixel column of each series, app/report/plots.h); nothing
+///                grows with the run (log, run.mcap, the report and the video stream to disk)
 /// An endless run (duration_s: .inf) has no total: it is not estimated (bounded is false) and
 /// never refused, as its log streams to disk until it is stopped.
 

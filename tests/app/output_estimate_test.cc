@@ -45,7 +45,7 @@ TEST(OutputEstimate, CountsRowsColumnsAndTheMcapOfAKnownScenario) {
   EXPECT_GT(e.log_bytes, 8069018.0);
   EXPECT_DOUBLE_EQ(e.mcap_bytes, e.log_bytes * 0.6);  // zstd
   EXPECT_EQ(e.video_bytes, 0.0);
-  EXPECT_DOUBLE_EQ(e.memory_bytes, 8500.0 * 600);
+  EXPECT_DOUBLE_EQ(e.memory_bytes, 64e6);  // two gnuplots, measured 26-27 MB each
   EXPECT_DOUBLE_EQ(e.disk_bytes(), e.log_bytes + e.mcap_bytes + 16e6);
 
   s.rates.log_every = 10;
@@ -85,12 +85,15 @@ TEST(OutputEstimate, RefusesTenToTheEightTicksWithTheEstimateInTheMessage) {
 
 TEST(OutputEstimate, RefusesPlotsThatWouldNotFitInMemory) {
   const OutputEstimate e = EstimateOutputs(HugeScenario(), RunOptions{}, 105);
-  EXPECT_DOUBLE_EQ(e.memory_bytes, 6e10);
-  EXPECT_EQ(RefusalOf(e, 1e15, 8e9),
-            "renders/x: its plots would need about 60 GB of memory (gnuplot holds the 1e+08 log "
-            "rows) and 8.0 GB is available; log fewer rows (rates.log_every), shorten duration_s "
-            "or pass --no-plots");
-  EXPECT_EQ(RefusalOf(e, 1e15, 1e11), "");
+  // a fixed amount, whatever the log's length (the plots are decimated to their pixel columns)
+  EXPECT_DOUBLE_EQ(e.memory_bytes, 64e6);
+  Scenario short_run = HugeScenario();
+  short_run.duration_s = 1.0;
+  EXPECT_DOUBLE_EQ(EstimateOutputs(short_run, RunOptions{}, 105).memory_bytes, 64e6);
+  EXPECT_EQ(RefusalOf(e, 1e15, 50e6),
+            "renders/x: its plots would need about 64 MB of memory (two gnuplots) and 50 MB is "
+            "available; pass --no-plots");
+  EXPECT_EQ(RefusalOf(e, 1e15, 8e9), "");
 }
 
 TEST(OutputEstimate, AnEndlessRunIsNotEstimated) {
