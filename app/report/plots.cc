@@ -23,9 +23,11 @@ namespace teleop::app {
 namespace {
 
 constexpr int kMinSizePx = 64;
-// the gnuplots drawing the four plots at once, two plots each (this machine has 2 cores; with
-// four, the two extra starts cost more than they overlap)
-constexpr std::size_t kGnuplotProcesses = 2;
+// the gnuplots that draw the four plots, each its share in order: one. A gnuplot's start costs
+// about 0.1 s of CPU (its libraries, fontconfig, cairo), more than a second one saves by drawing
+// beside the first on this shared 2-core machine (box_press, medians of 9 whole runs at load
+// 2.6: 0.58 s with one, 0.69 s with two, 0.90 s with four; at load 5: 0.73 s and 0.87 s)
+constexpr std::size_t kGnuplotProcesses = 1;
 constexpr int kMaxSizePx = 8192;
 
 std::string Trim(const std::string& s) {
@@ -602,8 +604,7 @@ void RunPlots::Prepare(const std::string& log_csv_path, const std::string& plots
     paths_.push_back(plots_dir + "/" + job.file);
     pngs_.Add(paths_.back() + kPartialSuffix);
   }
-  // the plots split between the gnuplots in order, about the same drawing time each
-  // (tracking + tracking_error, force + joints)
+  // the plots split between the gnuplots in order
   const std::size_t per_process = (jobs.size() + processes_.size() - 1) / processes_.size();
   for (std::size_t p = 0; p < processes_.size(); ++p) {
     const std::size_t begin = std::min(jobs.size(), p * per_process);

@@ -76,17 +76,17 @@ std::vector<std::string> PlotFileNames();
 ///
 /// The log is read once, streaming (memory O(width_px), whatever its length); its first and last
 /// t span every time plot's x axis, the plot area of the time plots is fixed at 96 px from the
-/// left and 192 px from the right edge (the legend's room), and gnuplot draws the plots in two
-/// processes at once from the series as datablocks (shortest round-trip numbers). Returns the
+/// left and 192 px from the right edge (the legend's room), and one gnuplot draws the four plots
+/// from the series as datablocks (shortest round-trip numbers). Returns the
 /// lines PlotDrawing::print_axes asks for ("" without).
 std::string WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
                        const PlotSpec& spec, const std::function<bool()>& cancelled = {},
                        const PlotDrawing& drawing = {});
 
 /// WritePlots in two steps around other work, with its gnuplots started before the log is
-/// complete: construct it when the run starts (two gnuplots start and load their terminal and
+/// complete: construct it when the run starts (its gnuplot starts and loads its terminal and
 /// fonts while the run goes on), Start once log.csv is complete, Finish when the plots are due.
-/// Destroyed before Finish returned, it kills its gnuplots and removes every "*.partial" file.
+/// Destroyed before Finish returned, it kills its gnuplot and removes every "*.partial" file.
 class RunPlots {
  public:
   /// Throws std::invalid_argument if spec.Validate() fails. A gnuplot that cannot start is

@@ -34,9 +34,9 @@ constexpr double kVideoRewriteFactor = 2.0;
 // its series decimated to a fixed width whatever the run's length): a fixed allowance
 constexpr double kOtherBytes = 16e6;
 // the plots' peak memory, whatever the log's length: app/report/plots.cc hands gnuplot at most
-// four points per pixel column of each series (PixelColumnDecimator), and its two gnuplots peaked
-// at 26.0-27.1 MB each for box_press at 8.5, 60 and 240 s of log
-constexpr double kPlotMemoryBytes = 64e6;
+// four points per pixel column of each series (PixelColumnDecimator), and its gnuplot peaked at
+// 27.4-28.0 MB for box_press at 8.5, 60 and 240 s of log
+constexpr double kPlotMemoryBytes = 40e6;
 // the disk must hold the estimate times this, plus kDiskSlackBytes
 constexpr double kDiskMargin = 1.1;
 constexpr double kDiskSlackBytes = 16e6;
@@ -158,7 +158,7 @@ void CheckOutputsFit(const OutputEstimate& estimate, const std::string& out_dir,
   }
   if (memory_short) {
     message += std::string(disk_short ? "; and its " : "its ") + "plots would need about " +
-               FormatBytes(estimate.memory_bytes) + " of memory (two gnuplots) and " +
+               FormatBytes(estimate.memory_bytes) + " of memory (gnuplot) and " +
                FormatBytes(*available_memory_bytes) + " is available";
     // a fixed amount: a shorter log would not make it smaller
     advice += advice.empty() ? "pass --no-plots" : ", pass --no-plots";

@@ -9,7 +9,7 @@
 ///   video.mp4    render.fps · duration_s frames times a per-frame bound, twice (ffmpeg's
 ///                +faststart rewrites the file at the end)
 ///   the rest     summary.json, scenario.resolved.yaml, plots/*.png, report.html: a fixed allowance
-///   memory       the plots: two gnuplots, a fixed amount whatever the log's length (they get at
+///   memory       the plots: gnuplot, a fixed amount whatever the log's length (it gets at
 ///                most four points per pixel column of each series, app/report/plots.h); nothing
 ///                grows with the run (log, run.mcap, the report and the video stream to disk)
 /// An endless run (duration_s: .inf) has no total: it is not estimated (bounded is false) and

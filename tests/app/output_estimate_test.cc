@@ -45,7 +45,7 @@ TEST(OutputEstimate, CountsRowsColumnsAndTheMcapOfAKnownScenario) {
   EXPECT_GT(e.log_bytes, 8069018.0);
   EXPECT_DOUBLE_EQ(e.mcap_bytes, e.log_bytes * 0.6);  // zstd
   EXPECT_EQ(e.video_bytes, 0.0);
-  EXPECT_DOUBLE_EQ(e.memory_bytes, 64e6);  // two gnuplots, measured 26-27 MB each
+  EXPECT_DOUBLE_EQ(e.memory_bytes, 40e6);  // gnuplot, measured 27.4-28.0 MB
   EXPECT_DOUBLE_EQ(e.disk_bytes(), e.log_bytes + e.mcap_bytes + 16e6);
 
   s.rates.log_every = 10;
@@ -86,12 +86,12 @@ TEST(OutputEstimate, RefusesTenToTheEightTicksWithTheEstimateInTheMessage) {
 TEST(OutputEstimate, RefusesPlotsThatWouldNotFitInMemory) {
   const OutputEstimate e = EstimateOutputs(HugeScenario(), RunOptions{}, 105);
   // a fixed amount, whatever the log's length (the plots are decimated to their pixel columns)
-  EXPECT_DOUBLE_EQ(e.memory_bytes, 64e6);
+  EXPECT_DOUBLE_EQ(e.memory_bytes, 40e6);
   Scenario short_run = HugeScenario();
   short_run.duration_s = 1.0;
-  EXPECT_DOUBLE_EQ(EstimateOutputs(short_run, RunOptions{}, 105).memory_bytes, 64e6);
-  EXPECT_EQ(RefusalOf(e, 1e15, 50e6),
-            "renders/x: its plots would need about 64 MB of memory (two gnuplots) and 50 MB is "
+  EXPECT_DOUBLE_EQ(EstimateOutputs(short_run, RunOptions{}, 105).memory_bytes, 40e6);
+  EXPECT_EQ(RefusalOf(e, 1e15, 30e6),
+            "renders/x: its plots would need about 40 MB of memory (gnuplot) and 30 MB is "
             "available; pass --no-plots");
   EXPECT_EQ(RefusalOf(e, 1e15, 8e9), "");
 }
