@@ -23,11 +23,13 @@ namespace teleop::app {
 namespace {
 
 constexpr int kMinSizePx = 64;
-// the gnuplots that draw the four plots, each its share in order: one. A gnuplot's start costs
-// about 0.1 s of CPU (its libraries, fontconfig, cairo), more than a second one saves by drawing
-// beside the first on this shared 2-core machine (box_press, medians of 9 whole runs at load
-// 2.6: 0.58 s with one, 0.69 s with two, 0.90 s with four; at load 5: 0.73 s and 0.87 s)
-constexpr std::size_t kGnuplotProcesses = 1;
+// the gnuplots that draw the four plots, each its share in order: two. A gnuplot's start costs
+// about 0.1 s of CPU (its libraries, fontconfig, cairo; started with the run, so it overlaps the
+// simulation) and each 1200x800 PNG about 40 ms, mostly libpng and zlib. On this 2-core machine
+// idle, box_press's plots took 0.206 s of a whole run with one, 0.172 s with two and 0.241 s with
+// four (medians of 7-9 whole runs, tests/bench/plots_bench.sh); with other builds running (load
+// 2.6) one was better: 0.58 s against 0.69 s for the whole run
+constexpr std::size_t kGnuplotProcesses = 2;
 constexpr int kMaxSizePx = 8192;
 
 std::string Trim(const std::string& s) {
