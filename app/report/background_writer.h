@@ -34,7 +34,8 @@ class BackgroundWriter {
  public:
   /// Turns one chunk of appended bytes (whole Appends) into the bytes to write; runs on the
   /// writer thread. `written` is the encoder's to fill (cleared before each call).
-  using Encoder = std::function<void(const std::vector<char>& appended, std::vector<char>* written)>;
+  using Encoder =
+      std::function<void(const std::vector<char>& appended, std::vector<char>* written)>;
 
   /// `encoder` null: the appended bytes are written as they are.
   explicit BackgroundWriter(std::FILE* file, Encoder encoder = nullptr);

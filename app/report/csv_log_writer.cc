@@ -63,7 +63,8 @@ void CsvLogWriter::WriteRow(const double* values, std::size_t count) {
     return;
   }
   // format the whole row into the preallocated line, then write it at once
-  const std::size_t n = static_cast<std::size_t>(PutRow(values, count, line_.data()) - line_.data());
+  const std::size_t n =
+      static_cast<std::size_t>(PutRow(values, count, line_.data()) - line_.data());
   if (std::fwrite(line_.data(), 1, n, file_.stream()) != n) {
     throw OutputError(file_.path() + ": write failed (" + std::strerror(errno) + ")");
   }

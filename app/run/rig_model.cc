@@ -105,9 +105,9 @@ std::shared_ptr<const RigModel> RigModel::Build(const Scenario& scenario) {
   if (!scenario.robot.model.empty()) {
     // simulated: the scene with the scenario's world: edits and physics step; on hardware the
     // MJCF is only read for the servo model
-    MjModelPtr scene = hardware ? LoadMjcf(scenario.robot.model)
-                                : LoadSceneModel(scenario.robot.model, scenario.world,
-                                                 MjcfParts::kPhysics);
+    MjModelPtr scene =
+        hardware ? LoadMjcf(scenario.robot.model)
+                 : LoadSceneModel(scenario.robot.model, scenario.world, MjcfParts::kPhysics);
     scene->opt.timestep = scenario.rates.physics_dt_s;
     std::shared_ptr<const mjModel> model = std::move(scene);
     ReadServoModel(*model, chain, &table);

@@ -17,8 +17,8 @@ class PhysicsWrapper {
     const std::size_t slash = path.rfind('/');
     const std::string folder = slash == std::string::npos ? "" : path.substr(0, slash + 1);
     const std::string file = path.substr(folder.size());
-    const std::string text = "<mujoco><compiler discardvisual=\"true\"/><include file=\"" +
-                             file + "\"/></mujoco>";
+    const std::string text =
+        "<mujoco><compiler discardvisual=\"true\"/><include file=\"" + file + "\"/></mujoco>";
     mj_defaultVFS(&vfs_);
     if (mj_makeEmptyFileVFS(&vfs_, kName, static_cast<int>(text.size())) != 0) {
       throw std::bad_alloc();

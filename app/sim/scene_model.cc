@@ -78,8 +78,7 @@ void ApplyWorld(const WorldConfig& world, mjModel* model) {
   }
 }
 
-MjModelPtr LoadSceneModel(const std::string& mjcf_path, const WorldConfig& world,
-                          MjcfParts parts) {
+MjModelPtr LoadSceneModel(const std::string& mjcf_path, const WorldConfig& world, MjcfParts parts) {
   MjModelPtr model = LoadMjcf(mjcf_path, parts);
   ApplyWorld(world, model.get());
   return model;

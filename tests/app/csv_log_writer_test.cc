@@ -1,6 +1,8 @@
 // log.csv with its numbers formatted on the writer's thread (CsvLogWriter::WriteInBackground): the
 // same bytes as formatted in the loop, and a whole run's log reads back to the last bit of every
 // value the loop held.
+#include "app/report/csv_log_writer.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +14,6 @@
 
 #include "app/io/time_series_csv.h"
 #include "app/model/source_tree.h"
-#include "app/report/csv_log_writer.h"
 #include "app/run/rig_model.h"
 #include "app/run/scenario_runner.h"
 #include "app/run/session.h"
@@ -43,7 +44,12 @@ TEST(CsvLogWriterBackground, WritesTheBytesTheLoopWouldHaveWritten) {
   // the non-finite ones), some 8 MB, many chunks
   std::mt19937_64 random(20261218);
   std::uniform_int_distribution<std::uint64_t> bits;
-  const double specials[] = {0.0, -0.0, 1.0, -1.0, 1e-320, std::numeric_limits<double>::max(),
+  const double specials[] = {0.0,
+                             -0.0,
+                             1.0,
+                             -1.0,
+                             1e-320,
+                             std::numeric_limits<double>::max(),
                              std::numeric_limits<double>::infinity(),
                              -std::numeric_limits<double>::infinity(),
                              std::numeric_limits<double>::quiet_NaN()};
@@ -114,9 +120,8 @@ TEST(CsvLogWriterBackground, AWholeRunsLogReadsBackToTheLastBit) {
   for (std::size_t i = 0; i < log.values.size(); ++i) {
     if (!SameBits(log.values[i], recorder.rows()[i])) {
       if (differing++ < 5) {
-        ADD_FAILURE() << "row " << i / log.names.size() << ", "
-                      << log.names[i % log.names.size()] << ": read back " << log.values[i]
-                      << ", held " << recorder.rows()[i];
+        ADD_FAILURE() << "row " << i / log.names.size() << ", " << log.names[i % log.names.size()]
+                      << ": read back " << log.values[i] << ", held " << recorder.rows()[i];
       }
     }
   }

@@ -121,7 +121,11 @@ void BM_BareMjStep(benchmark::State& state) {
   state.SetLabel(state.range(0) == 0 ? "simulated scene" : "drawn scene");
   CountTicks(state, recorded.ticks);
 }
-BENCHMARK(BM_BareMjStep)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_BareMjStep)
+    ->DenseRange(0, 1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 const char* const kStages[] = {"session", "figures", "log_in_loop", "log", "mcap"};
 
@@ -156,8 +160,8 @@ void BM_Tick(benchmark::State& state) {
       mcap->WriteInBackground();
     }
     if (log) {
-      log_sink = std::make_unique<LogSink>(tick_log, log.get(), mcap.get(),
-                                           scenario.rates.log_every);
+      log_sink =
+          std::make_unique<LogSink>(tick_log, log.get(), mcap.get(), scenario.rates.log_every);
       sinks.push_back(log_sink.get());
     }
     state.ResumeTiming();

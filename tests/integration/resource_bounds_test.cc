@@ -168,7 +168,8 @@ std::vector<DiskFullCase> DiskFullCases() {
   return {// the log fills the disk while the run goes on: its writer thread fails, and the run
           // finds it when it commits the log (without run.mcap, which would fail first: it is
           // committed first)
-          DiskFullCase{"LogCsv", {"--no-mcap"}, 512 * 1024, "log.csv", ": write failed (File too large"},
+          DiskFullCase{
+              "LogCsv", {"--no-mcap"}, 512 * 1024, "log.csv", ": write failed (File too large"},
           // the same in a paced run
           DiskFullCase{"LogCsvPaced",
                        {"--speed", "max", "--no-mcap"},

@@ -151,8 +151,8 @@ Capture CaptureWindow(unsigned long window) {
 }
 
 bool WaitForChangingPicture(unsigned long window, double timeout_s) {
-  const Clock::time_point deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  const Clock::time_point deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                        std::chrono::duration<double>(timeout_s));
   const auto blank = [](const Capture& shot) {
     for (std::size_t i = 3; i < shot.rgb.size(); ++i) {
       if (shot.rgb[i] != shot.rgb[i % 3]) return false;
