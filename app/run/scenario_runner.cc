@@ -519,8 +519,8 @@ RunResult WriteRun(const Scenario& scenario, const RunOptions& options, std::str
   const bool render = (options.render || scenario.render.enabled) && options.video && !options.view;
   if (render && options.write_outputs) {
     video = std::make_unique<VideoSink>(*session.world(), model->visual_model(), scenario.render,
-                                        scenario.duration_s,
-                                        dir + "/video.mp4", model->pipeline_config().mapping.R_BD);
+                                        scenario.duration_s, dir + "/video.mp4",
+                                        model->pipeline_config().mapping.R_BD);
     sinks.push_back(video.get());
   }
   sinks.push_back(&device);
