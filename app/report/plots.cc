@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "app/report/atomic_file.h"
+#include "app/report/csv_log_writer.h"
 #include "app/report/gnuplot.h"
 #include "app/report/series_decimation.h"
 
@@ -152,15 +153,14 @@ PanelX JointPanel(int width_px, int column) {
   return {left * last, (left + w) * last};
 }
 
-// shortest text that reads back to the same double (std::to_chars), "NaN" for a gap
-void AppendNumber(double value, std::string* out) {
+// a datablock number: the log's own shortest round-trip text (AppendNumber,
+// app/report/csv_log_writer.h), "NaN" for a gap
+void AppendDatum(double value, std::string* out) {
   if (std::isnan(value)) {
     *out += "NaN";
     return;
   }
-  char text[32];
-  const auto result = std::to_chars(text, text + sizeof(text), value);
-  out->append(text, result.ptr);
+  AppendNumber(value, out);
 }
 
 // one plotted series: every sample, or M4 per pixel column of its panel
@@ -185,9 +185,9 @@ class Series {
   void AppendBlock(std::string* out) const {
     *out += block_ + " << EOD\n";
     for (const SeriesDecimator::Point& p : every_sample_ ? samples_ : decimator_.Points()) {
-      AppendNumber(p.t, out);
+      AppendDatum(p.t, out);
       *out += ' ';
-      AppendNumber(p.value, out);
+      AppendDatum(p.value, out);
       *out += '\n';
     }
     *out += "EOD\n";
@@ -239,9 +239,9 @@ class StepSeries {
     std::vector<SeriesDecimator::Point> points = points_;
     if (have_last_ && points.back().t != last_.t) points.push_back(last_);
     for (const SeriesDecimator::Point& p : points) {
-      AppendNumber(p.t, out);
+      AppendDatum(p.t, out);
       *out += ' ';
-      AppendNumber(p.value, out);
+      AppendDatum(p.value, out);
       *out += '\n';
     }
     *out += "EOD\n";
