@@ -57,7 +57,8 @@ void CsvLogWriter::WriteRow(const double* values, std::size_t count) {
                       std::to_string(columns_.size()) + " columns");
   }
   if (background_) {
-    // the numbers as they are; the writer thread formats them (WriteInBackground)
+    // the numbers as they are; the writer thread formats them and shows them to the observer
+    // (WriteInBackground)
     background_->Append(reinterpret_cast<const char*>(values), count * sizeof(double));
     ++rows_;
     return;
@@ -68,6 +69,7 @@ void CsvLogWriter::WriteRow(const double* values, std::size_t count) {
   if (std::fwrite(line_.data(), 1, n, file_.stream()) != n) {
     throw OutputError(file_.path() + ": write failed (" + std::strerror(errno) + ")");
   }
+  if (observer_) observer_(values, count);
   ++rows_;
 }
 
@@ -78,14 +80,16 @@ void CsvLogWriter::WriteInBackground() {
   const std::size_t count = columns_.size();
   const std::size_t row_bytes = count * sizeof(double);
   const std::size_t max_row_chars = count * (kMaxNumberChars + 1) + 1;
-  auto encoder = [count, row_bytes, max_row_chars, row = std::vector<double>(count)](
-                     const std::vector<char>& appended, std::vector<char>* text) mutable {
+  auto encoder = [count, row_bytes, max_row_chars, row = std::vector<double>(count),
+                  observer = observer_](const std::vector<char>& appended,
+                                        std::vector<char>* text) mutable {
     const std::size_t rows = appended.size() / row_bytes;
     text->resize(rows * max_row_chars);
     char* p = text->data();
     for (std::size_t r = 0; r < rows; ++r) {
       std::memcpy(row.data(), appended.data() + r * row_bytes, row_bytes);
       p = PutRow(row.data(), count, p);
+      if (observer) observer(row.data(), count);
     }
     text->resize(static_cast<std::size_t>(p - text->data()));
   };

@@ -4,8 +4,10 @@
 /// row per logged tick. Numbers are printed in the shortest form that reads back to the same
 /// double (std::to_chars), so the same run gives the same bytes. Written through an AtomicFile.
 
+#include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/report/atomic_file.h"
@@ -31,11 +33,20 @@ class CsvLogWriter {
   /// is the same, and a failed write is reported by Commit instead.
   void WriteInBackground();
 
+  /// Sees every row written, in order, with the numbers WriteRow was given (so what it sees is
+  /// what reading the file back gives, to the last bit): on the writer thread after
+  /// WriteInBackground (the loop pays nothing for it), else inside WriteRow. E.g. the plots'
+  /// decimation (RunPlots::ObserveRows), which then needs no second reading of the file.
+  using RowObserver = std::function<void(const double* values, std::size_t count)>;
+  /// Set before the first row and before WriteInBackground; it is called until Commit returns.
+  void ObserveRows(RowObserver observer) { observer_ = std::move(observer); }
+
   /// Completes the file under its final name. Throws OutputError.
   void Commit();
 
  private:
   AtomicFile file_;
+  RowObserver observer_;
   std::unique_ptr<BackgroundWriter> background_;
   std::vector<std::string> columns_;
   std::vector<char> line_;

@@ -78,6 +78,41 @@ TEST(CsvLogWriterBackground, WritesTheBytesTheLoopWouldHaveWritten) {
   EXPECT_TRUE(loop == testing::ReadWholeFile(dir + "/background.csv"));
 }
 
+// what the observer sees is what the file holds, row for row and bit for bit, whether the rows
+// are formatted in the loop or on the writer's thread
+TEST(CsvLogWriterBackground, TheRowObserverSeesEveryRowWithTheNumbersWritten) {
+  const std::string dir = Dir("observer");
+  const std::vector<std::string> columns = {"t", "a", "b"};
+  std::vector<double> values;
+  for (int i = 0; i < 30000 * 3; ++i) {
+    values.push_back(i % 3 == 0 ? 0.001 * (i / 3) : std::sin(i) / 3.0);  // t, a, b
+  }
+  for (const bool background : {false, true}) {
+    SCOPED_TRACE(background ? "background" : "loop");
+    const std::string path = dir + (background ? "/background.csv" : "/loop.csv");
+    std::vector<double> seen;
+    std::size_t calls = 0;
+    CsvLogWriter log(path, columns);
+    log.ObserveRows([&seen, &calls](const double* row, std::size_t count) {
+      EXPECT_EQ(count, 3u);
+      seen.insert(seen.end(), row, row + count);
+      ++calls;
+    });
+    if (background) log.WriteInBackground();
+    for (std::size_t row = 0; row < values.size() / 3; ++row) log.WriteRow(&values[row * 3], 3);
+    log.Commit();
+    EXPECT_EQ(calls, 30000u);
+    TimeSeriesCsv read;
+    ASSERT_EQ(ReadTimeSeriesCsv(path, &read), "");
+    ASSERT_EQ(seen.size(), read.values.size());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      if (!SameBits(seen[i], read.values[i]) || !SameBits(seen[i], values[i])) ++differing;
+    }
+    EXPECT_EQ(differing, 0u);
+  }
+}
+
 // every row the loop logged, as TickLog filled it
 class RowRecorder final : public TickSink {
  public:
