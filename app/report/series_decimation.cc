@@ -138,7 +138,15 @@ void PixelColumnDecimator::Add(double t, double value) {
 
 std::vector<PixelColumnDecimator::Point> PixelColumnDecimator::Points() const {
   std::vector<Point> points;
-  for (const Column& c : columns_) {
+  AppendPoints(0, columns_.size(), &points);
+  return points;
+}
+
+void PixelColumnDecimator::AppendPoints(std::size_t begin, std::size_t end,
+                                        std::vector<Point>* points) const {
+  end = std::min(end, columns_.size());
+  for (std::size_t k = begin; k < end; ++k) {
+    const Column& c = columns_[k];
     Point column[5];
     std::size_t n = 0;
     if (c.count > 0) {
@@ -157,10 +165,9 @@ std::vector<PixelColumnDecimator::Point> PixelColumnDecimator::Points() const {
           !std::isnan(column[i - 1].value)) {
         continue;
       }
-      points.push_back(column[i]);
+      points->push_back(column[i]);
     }
   }
-  return points;
 }
 
 }  // namespace teleop::app

@@ -92,6 +92,9 @@ class PixelColumnDecimator {
   /// Per column with samples: first, min, max, last (and the gap) in time order, a sample that is
   /// more than one of them given once. At most 5 points per column.
   std::vector<Point> Points() const;
+  /// Appends the Points() of the columns [begin, end) to `out`: those of a column are final once
+  /// a sample has come for a later column, when the samples come in time order (a log's).
+  void AppendPoints(std::size_t begin, std::size_t end, std::vector<Point>* out) const;
 
  private:
   struct Column {

@@ -193,5 +193,36 @@ TEST(PixelColumnDecimatorTest, ANonFiniteValueIsAGapAndOneTimeIsOneColumn) {
   EXPECT_EQ(one.Points()[0].value, 5.0);
 }
 
+// the points of a range of columns, taken as soon as a later column has a sample (the plots
+// write them out then), are the final points of those columns: together, Points()
+TEST(PixelColumnDecimatorTest, TheColumnsBeforeTheLatestSampleAreFinal) {
+  std::mt19937_64 random(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const std::size_t n = 20000;
+  PixelColumnDecimator d(0.0, 0.001 * (n - 1), 96.0, 1007.0);
+  std::vector<PixelColumnDecimator::Point> taken;
+  std::size_t written = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = 0.001 * static_cast<double>(i);
+    const std::size_t column = d.ColumnOf(t);
+    if (column > written) {
+      d.AppendPoints(written, column, &taken);
+      written = column;
+    }
+    d.Add(t, i % 997 == 0 ? std::numeric_limits<double>::quiet_NaN() : noise(random));
+  }
+  d.AppendPoints(written, d.column_count(), &taken);
+  const std::vector<PixelColumnDecimator::Point> points = d.Points();
+  ASSERT_EQ(taken.size(), points.size());
+  ASSERT_GT(points.size(), 3000u);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    EXPECT_EQ(taken[i].t, points[i].t) << i;
+    EXPECT_EQ(std::isnan(taken[i].value), std::isnan(points[i].value)) << i;
+    if (!std::isnan(points[i].value)) {
+      EXPECT_EQ(taken[i].value, points[i].value) << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace teleop::app
