@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,13 +13,21 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <string>
+#include <system_error>
 #include <utility>
+#include <vector>
 
 namespace teleop::app {
 namespace {
 
 constexpr const char* kGnuplot = "gnuplot";
 constexpr const char* kMarker = "teleop-plot: ";
+// the nice value every gnuplot runs at (at least): on this 2-core machine box_press's plots took
+// 24.3 % of a whole run at gnuplot's default of 0 and 21.3 % at 10 (medians of 25 runs,
+// tests/bench/plots_bench.sh), the run's loop and writers keeping the CPU gnuplot's start and
+// drawing would take from them
+constexpr int kGnuplotNice = 10;
 
 // the last 12 bytes of every complete PNG: the empty IEND chunk (length 0, "IEND", its CRC)
 bool EndsAsPng(const std::string& path) {
@@ -111,9 +120,43 @@ std::string GnuplotPngTerminal(int width_px, int height_px) {
          "," + std::to_string(height_px) + " font 'Sans,10'\n";
 }
 
+const std::string& GnuplotPngLibrary() {
+  static const std::string library = [] {
+    std::error_code error;
+    const std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
+    if (error) return std::string();
+    const std::string path = (executable.parent_path() / "libteleop_gnuplot_png.so").string();
+    if (path.find_first_of(" :") != std::string::npos) return std::string();
+    return std::filesystem::is_regular_file(path, error) ? path : std::string();
+  }();
+  return library;
+}
+
+namespace {
+
+// the environment gnuplot starts with: this process's, with `png_library` first in LD_PRELOAD
+std::vector<std::string> GnuplotEnvironment(const std::string& png_library) {
+  constexpr const char* kPreload = "LD_PRELOAD=";
+  std::vector<std::string> variables;
+  std::string preload = png_library;
+  for (char** variable = environ; *variable != nullptr; ++variable) {
+    if (std::strncmp(*variable, kPreload, std::strlen(kPreload)) == 0) {
+      const char* others = *variable + std::strlen(kPreload);
+      if (*others != '\0') preload += (preload.empty() ? "" : ":") + std::string(others);
+    } else {
+      variables.emplace_back(*variable);
+    }
+  }
+  if (!preload.empty()) variables.push_back(kPreload + preload);
+  return variables;
+}
+
+}  // namespace
+
 // stdin, stdout and stderr are one socket: writing with MSG_NOSIGNAL cannot raise SIGPIPE if
 // gnuplot dies early, and polling the one descriptor cannot deadlock on a full pipe.
-GnuplotProcess::GnuplotProcess(std::string file, const std::string& preamble)
+GnuplotProcess::GnuplotProcess(std::string file, const std::string& preamble,
+                               const std::string& png_library)
     : file_(std::move(file)) {
   int fds[2];
   if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0) {
@@ -127,7 +170,11 @@ GnuplotProcess::GnuplotProcess(std::string file, const std::string& preamble)
   }
   char arg0[] = "gnuplot";
   char* argv[] = {arg0, nullptr};
-  const int spawn_error = posix_spawnp(&pid_, kGnuplot, &actions, nullptr, argv, environ);
+  std::vector<std::string> environment = GnuplotEnvironment(png_library);
+  std::vector<char*> envp;
+  for (std::string& variable : environment) envp.push_back(variable.data());
+  envp.push_back(nullptr);
+  const int spawn_error = posix_spawnp(&pid_, kGnuplot, &actions, nullptr, argv, envp.data());
   posix_spawn_file_actions_destroy(&actions);
   close(fds[1]);
   if (spawn_error != 0) {
@@ -136,6 +183,11 @@ GnuplotProcess::GnuplotProcess(std::string file, const std::string& preamble)
     error_ = std::string("cannot run gnuplot (") + std::strerror(spawn_error) +
              "); expected gnuplot on PATH (Debian package gnuplot-nox, scripts/setup.sh)";
     return;
+  }
+  // gnuplot yields the CPU to the process that draws with it: on a busy machine the run's loop
+  // and its writers come first (a lower priority only; a failure leaves gnuplot as it is)
+  if (getpriority(PRIO_PROCESS, static_cast<id_t>(pid_)) < kGnuplotNice) {
+    setpriority(PRIO_PROCESS, static_cast<id_t>(pid_), kGnuplotNice);
   }
   fd_ = fds[0];
   fcntl(fd_, F_SETFL, fcntl(fd_, F_GETFL) | O_NONBLOCK);

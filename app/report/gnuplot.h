@@ -50,13 +50,23 @@ std::string GnuplotFileMarker(const std::string& file);
 std::string RunGnuplot(const std::string& script, const std::string& file,
                        const std::function<bool()>& cancelled = {});
 
+/// The library that makes gnuplot's PNGs cheaper to write (app/report/gnuplot_png_preload.cc:
+/// zlib level 3 and the None filter instead of libpng's defaults; the same pixels, a quarter
+/// of libpng's time, files about a tenth larger): "libteleop_gnuplot_png.so" in the folder of the
+/// running executable, where the build puts it beside `teleop`. "" when it is not there, or when
+/// its path holds a space or a colon (LD_PRELOAD separates paths with both): gnuplot then writes
+/// its PNGs with libpng's defaults. Looked up once per process.
+const std::string& GnuplotPngLibrary();
+
 /// One gnuplot process, started before its script is known (so that its start, its libraries and
 /// its fonts cost nothing when the plots are due): stdin, stdout and stderr are one socket.
 class GnuplotProcess {
  public:
   /// Starts gnuplot and sends it `preamble` (e.g. the terminal and a warm-up plot). A failure to
-  /// start is thrown by Finish, as RunGnuplot throws it, naming `file`.
-  explicit GnuplotProcess(std::string file, const std::string& preamble = "");
+  /// start is thrown by Finish, as RunGnuplot throws it, naming `file`. `png_library` (a path, ""
+  /// for none) is preloaded into gnuplot (LD_PRELOAD, before any the environment names).
+  explicit GnuplotProcess(std::string file, const std::string& preamble = "",
+                          const std::string& png_library = GnuplotPngLibrary());
   GnuplotProcess(const GnuplotProcess&) = delete;
   GnuplotProcess& operator=(const GnuplotProcess&) = delete;
   /// Kills gnuplot if Finish has not waited for it.
