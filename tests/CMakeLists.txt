@@ -111,9 +111,15 @@ add_executable(app_tests
   app/yaml_fields_test.cc
 )
 target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})
+find_package(ZLIB REQUIRED)  # tests/app/plots_test.cc inflates the plots' PNGs
 target_link_libraries(app_tests PRIVATE teleop_app teleop_test_support teleop_kdl_support
   teleop_ipopt_support GTest::gtest_main teleop_warnings
-  PkgConfig::ZSTD PkgConfig::LZ4)  # tests/app/mcap_test_reader.h decompresses the chunks
+  PkgConfig::ZSTD PkgConfig::LZ4  # tests/app/mcap_test_reader.h decompresses the chunks
+  ZLIB::ZLIB)
+# the plots' PNG library, by path: the test binaries are not beside it (GnuplotPngLibrary)
+add_dependencies(app_tests teleop_gnuplot_png)
+target_compile_definitions(app_tests PRIVATE
+  TELEOP_GNUPLOT_PNG_LIBRARY="$<TARGET_FILE:teleop_gnuplot_png>")
 gtest_discover_tests(app_tests PROPERTIES LABELS unit ENVIRONMENT "${TELEOP_TEST_ENV}"
   DISCOVERY_TIMEOUT 30)
 
@@ -167,6 +173,7 @@ add_executable(integration_tests
   integration/run_outcome_test.cc
   integration/resource_bounds_test.cc
   integration/run_report_test.cc
+  integration/run_plots_test.cc
   integration/sweep_test.cc
   integration/scenario_regression_test.cc
   integration/random_scenarios_test.cc

@@ -1,11 +1,12 @@
 #include "app/report/plots.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <fstream>
@@ -24,12 +25,13 @@ namespace teleop::app {
 namespace {
 
 constexpr int kMinSizePx = 64;
-// the gnuplots that draw the four plots, each its share in order: two. A gnuplot's start costs
-// about 0.1 s of CPU (its libraries, fontconfig, cairo; started with the run, so it overlaps the
-// simulation) and each 1200x800 PNG about 40 ms, mostly libpng and zlib. On this 2-core machine
-// idle, box_press's plots took 0.206 s of a whole run with one, 0.172 s with two and 0.241 s with
-// four (medians of 7-9 whole runs, tests/bench/plots_bench.sh); with other builds running (load
-// 2.6) one was better: 0.58 s against 0.69 s for the whole run
+// the gnuplots that draw the four plots, dealt out in turn (Prepare): two. A gnuplot's start costs
+// about 17 ms of CPU (its 82 libraries, fontconfig, cairo; started with the run, so it overlaps
+// the simulation) and each 1200x800 plot 10-16 ms once warm (cairo, and zlib through
+// libteleop_gnuplot_png.so), the first a third more. One gnuplot saves a start's CPU but draws
+// all four plots after the loop: on this 2-core machine idle, box_press's plots were 27 % of a
+// whole run with one and 25 % with two (medians of 9 alternating runs). Drawing each plot once
+// during the run, for the second drawing's speed at the end, cost more CPU than it saved
 constexpr std::size_t kGnuplotProcesses = 2;
 constexpr int kMaxSizePx = 8192;
 
@@ -163,7 +165,20 @@ void AppendDatum(double value, std::string* out) {
   AppendNumber(value, out);
 }
 
-// one plotted series: every sample, or M4 per pixel column of its panel
+// the datablock lines of `points`: "t value" each
+void AppendData(const std::vector<SeriesDecimator::Point>& points, std::string* out) {
+  for (const SeriesDecimator::Point& p : points) {
+    AppendDatum(p.t, out);
+    *out += ' ';
+    AppendDatum(p.value, out);
+    *out += '\n';
+  }
+}
+
+// one plotted series: every sample, or M4 per pixel column of its panel. The decimated points of
+// a column are written out as text once a later column has a sample (the samples of a log come
+// in time order), so that little is left to write when the log is complete: the text is the same
+// as written all at the end, and is written at the end if a sample comes back to an earlier column
 class Series {
  public:
   Series(std::string block, PlotResolution resolution, double t_first, double t_last, PanelX x)
@@ -174,9 +189,18 @@ class Series {
   void Add(double t, double value) {
     if (every_sample_) {
       samples_.push_back({t, value});
-    } else {
-      decimator_.Add(t, value);
+      return;
     }
+    const std::size_t column = decimator_.ColumnOf(t);
+    if (column > written_ && in_order_) {
+      points_.clear();
+      decimator_.AppendPoints(written_, column, &points_);
+      AppendData(points_, &text_);
+      written_ = column;
+    } else if (column < written_) {
+      in_order_ = false;
+    }
+    decimator_.Add(t, value);
   }
 
   const std::string& block() const { return block_; }
@@ -184,11 +208,15 @@ class Series {
   /// The datablock "<block> << EOD", a "t value" line per point, "EOD".
   void AppendBlock(std::string* out) const {
     *out += block_ + " << EOD\n";
-    for (const SeriesDecimator::Point& p : every_sample_ ? samples_ : decimator_.Points()) {
-      AppendDatum(p.t, out);
-      *out += ' ';
-      AppendDatum(p.value, out);
-      *out += '\n';
+    if (every_sample_) {
+      AppendData(samples_, out);
+    } else if (!in_order_) {
+      AppendData(decimator_.Points(), out);
+    } else {
+      *out += text_;
+      std::vector<SeriesDecimator::Point> rest;
+      decimator_.AppendPoints(written_, decimator_.column_count(), &rest);
+      AppendData(rest, out);
     }
     *out += "EOD\n";
   }
@@ -198,6 +226,10 @@ class Series {
   bool every_sample_;
   PixelColumnDecimator decimator_;
   std::vector<SeriesDecimator::Point> samples_;
+  std::string text_;  // the points of the columns before written_
+  std::size_t written_{0};
+  bool in_order_{true};
+  std::vector<SeriesDecimator::Point> points_;  // a buffer
 };
 
 // a 0/1 series (contact/in) drawn as a filled band: every sample where the value changes and
@@ -238,12 +270,7 @@ class StepSeries {
     *out += block + " << EOD\n";
     std::vector<SeriesDecimator::Point> points = points_;
     if (have_last_ && points.back().t != last_.t) points.push_back(last_);
-    for (const SeriesDecimator::Point& p : points) {
-      AppendDatum(p.t, out);
-      *out += ' ';
-      AppendDatum(p.value, out);
-      *out += '\n';
-    }
+    AppendData(points, out);
     *out += "EOD\n";
   }
 
@@ -320,13 +347,37 @@ class PlotData {
     in_ = log.Index("contact/in");
   }
 
-  /// Reads every data row of the log (after its header) into the series.
+  /// Adds one row of the log: `row` holds a number for each of the log's columns, in its order.
+  void Add(const double* row) {
+    const double t = row[t_];
+    std::size_t s = 0;
+    for (int i = 0; i < 9; ++i) series_[s++].Add(t, row[columns_[i]]);
+    double vec[18];
+    for (int i = 0; i < 18; ++i) vec[i] = row[vectors_[static_cast<std::size_t>(i)]];
+    const auto norm = [](double x, double y, double z) { return std::sqrt(x * x + y * y + z * z); };
+    // |target − ee|, |expected − ee| (target 0..2, expected 3..5, ee 6..8)
+    series_[s++].Add(t, norm(vec[0] - vec[6], vec[1] - vec[7], vec[2] - vec[8]));
+    series_[s++].Add(t, norm(vec[3] - vec[6], vec[4] - vec[7], vec[5] - vec[8]));
+    series_[s++].Add(t, norm(vec[9], vec[10], vec[11]));
+    series_[s++].Add(t, norm(vec[12], vec[13], vec[14]));
+    series_[s++].Add(t, norm(vec[15], vec[16], vec[17]));
+    for (std::size_t i = 9; i < columns_.size(); ++i) series_[s++].Add(t, row[columns_[i]]);
+    contact_.Add(t, row[in_]);
+  }
+
+  /// Reads every data row of the log (after its header) into the series: only the columns the
+  /// plots use are parsed (NaN where a field is missing or not a number).
   void Read(const std::string& path) {
+    std::vector<int> used = columns_;
+    used.insert(used.end(), vectors_.begin(), vectors_.end());
+    used.push_back(t_);
+    used.push_back(in_);
+    const int last_column = *std::max_element(used.begin(), used.end());
+    std::vector<double> row(static_cast<std::size_t>(last_column) + 1);
     std::ifstream in(path, std::ios::binary);
     std::string line;
     std::getline(in, line);  // the header
     std::vector<const char*> fields;
-    std::vector<double> v(6);
     while (std::getline(in, line)) {
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
       fields.clear();
@@ -335,33 +386,19 @@ class PlotData {
         if (line[i] == ',') fields.push_back(line.data() + i + 1);
       }
       const char* end = line.data() + line.size();
-      const auto at = [&](int column) {
-        double value = std::numeric_limits<double>::quiet_NaN();
-        if (column < static_cast<int>(fields.size())) {
-          const char* begin = fields[static_cast<std::size_t>(column)];
-          const char* stop =
-              column + 1 < static_cast<int>(fields.size()) ? fields[column + 1] - 1 : end;
-          while (begin < stop && *begin == ' ') ++begin;
-          if (std::from_chars(begin, stop, value).ec != std::errc()) {
-            value = std::numeric_limits<double>::quiet_NaN();
-          }
+      for (const int column : used) {
+        double& value = row[static_cast<std::size_t>(column)];
+        value = std::numeric_limits<double>::quiet_NaN();
+        if (column >= static_cast<int>(fields.size())) continue;
+        const char* begin = fields[static_cast<std::size_t>(column)];
+        const char* stop =
+            column + 1 < static_cast<int>(fields.size()) ? fields[column + 1] - 1 : end;
+        while (begin < stop && *begin == ' ') ++begin;
+        if (std::from_chars(begin, stop, value).ec != std::errc()) {
+          value = std::numeric_limits<double>::quiet_NaN();
         }
-        return value;
-      };
-      const double t = at(t_);
-      std::size_t s = 0;
-      for (int i = 0; i < 9; ++i) series_[s++].Add(t, at(columns_[i]));
-      double vec[18];
-      for (int i = 0; i < 18; ++i) vec[i] = at(vectors_[static_cast<std::size_t>(i)]);
-      const auto norm = [](double x, double y, double z) { return std::sqrt(x * x + y * y + z * z); };
-      // |target − ee|, |expected − ee| (target 0..2, expected 3..5, ee 6..8)
-      series_[s++].Add(t, norm(vec[0] - vec[6], vec[1] - vec[7], vec[2] - vec[8]));
-      series_[s++].Add(t, norm(vec[3] - vec[6], vec[4] - vec[7], vec[5] - vec[8]));
-      series_[s++].Add(t, norm(vec[9], vec[10], vec[11]));
-      series_[s++].Add(t, norm(vec[12], vec[13], vec[14]));
-      series_[s++].Add(t, norm(vec[15], vec[16], vec[17]));
-      for (std::size_t i = 9; i < columns_.size(); ++i) series_[s++].Add(t, at(columns_[i]));
-      contact_.Add(t, at(in_));
+      }
+      Add(row.data());
     }
   }
 
@@ -554,6 +591,34 @@ std::vector<std::string> PlotFileNames() {
   return {"tracking.png", "tracking_error.png", "force.png", "joints.png"};
 }
 
+// the rows seen through ObserveRows, decimated over the span they were expected to cover
+struct RunPlots::Observed {
+  std::vector<std::string> joints;
+  PlotData data;
+  double t_first;
+  double t_last;
+  std::size_t columns;
+  int t_column;
+  std::size_t rows{0};
+  bool mismatched{false};  // a row of another width
+  double first_t{std::numeric_limits<double>::quiet_NaN()};
+  double last_t{std::numeric_limits<double>::quiet_NaN()};
+
+  void Add(const double* row, std::size_t count) {
+    if (count != columns) mismatched = true;
+    if (mismatched) return;
+    if (rows++ == 0) first_t = row[t_column];
+    last_t = row[t_column];
+    data.Add(row);
+  }
+
+  // the rows spanned what the pixel columns were placed for: reading the file would place them
+  // where they are (its first and last t) and add the same numbers
+  bool Complete() const {
+    return !mismatched && rows > 0 && first_t == t_first && last_t == t_last;
+  }
+};
+
 RunPlots::RunPlots(const PlotSpec& spec, const PlotDrawing& drawing)
     : spec_(spec), drawing_(drawing) {
   if (const std::string error = spec.Validate(); !error.empty()) {
@@ -567,7 +632,7 @@ RunPlots::RunPlots(const PlotSpec& spec, const PlotDrawing& drawing)
                               "unset output\nreset\n" +
                               GnuplotPngTerminal(spec.width_px, spec.height_px);
   for (std::size_t p = 0; p < kGnuplotProcesses; ++p) {
-    processes_.push_back(std::make_unique<GnuplotProcess>("plots", warm_up));
+    processes_.push_back(std::make_unique<GnuplotProcess>("plots", warm_up, drawing_.png_library));
   }
 }
 
@@ -583,22 +648,52 @@ void RunPlots::Start(const std::string& log_csv_path, const std::string& plots_d
   });
 }
 
+CsvLogWriter::RowObserver RunPlots::ObserveRows(const std::vector<std::string>& columns,
+                                                double t_first, double t_last) {
+  observed_.reset();
+  const auto ignore = [](const double*, std::size_t) {};
+  if (!(t_first <= t_last)) return ignore;
+  try {
+    const LogColumns log("log.csv", columns);
+    std::vector<std::string> joints = log.Joints();
+    log.Require(RequiredColumns(joints));
+    PlotData data(log, joints, spec_, drawing_.resolution, t_first, t_last);
+    observed_.reset(new Observed{std::move(joints), std::move(data), t_first, t_last,
+                                 columns.size(), log.Index("t")});
+  } catch (const OutputError&) {
+    return ignore;  // Start reads the file and names what it lacks
+  }
+  return [observed = observed_.get()](const double* row, std::size_t count) {
+    observed->Add(row, count);
+  };
+}
+
 void RunPlots::Prepare(const std::string& log_csv_path, const std::string& plots_dir) {
   for (const std::string* path : {&log_csv_path, &plots_dir}) {
     if (path->find('\n') != std::string::npos) {
       throw OutputError(*path + ": a path with a newline cannot be passed to gnuplot");
     }
   }
-  std::string first_row;
-  const LogColumns log(log_csv_path, ReadHeader(log_csv_path, &first_row));
-  const std::vector<std::string> joints = log.Joints();
-  log.Require(RequiredColumns(joints));
+  // the observed rows, or one pass over the log, every series decimated to its pixel columns
+  std::unique_ptr<PlotData> read;
+  const PlotData* data = nullptr;
+  std::vector<std::string> joints;
+  drew_observed_rows_ = observed_ && observed_->Complete();
+  if (drew_observed_rows_) {
+    joints = observed_->joints;
+    data = &observed_->data;
+  } else {
+    std::string first_row;
+    const LogColumns log(log_csv_path, ReadHeader(log_csv_path, &first_row));
+    joints = log.Joints();
+    log.Require(RequiredColumns(joints));
+    const auto [t_first, t_last] = TimeRange(log_csv_path, first_row);
+    read = std::make_unique<PlotData>(log, joints, spec_, drawing_.resolution, t_first, t_last);
+    read->Read(log_csv_path);
+    data = read.get();
+  }
   const std::vector<PlotJob> jobs{TrackingPlot(), TrackingErrorPlot(spec_), ForcePlot(spec_),
                                   JointsPlot(joints, spec_)};
-  // one pass over the log, every series decimated to its pixel columns as it is read
-  const auto [t_first, t_last] = TimeRange(log_csv_path, first_row);
-  PlotData data(log, joints, spec_, drawing_.resolution, t_first, t_last);
-  data.Read(log_csv_path);
 
   CreateDirectories(plots_dir);
   // draw every plot under its partial name first, so a failure leaves no new plot at all
@@ -606,30 +701,51 @@ void RunPlots::Prepare(const std::string& log_csv_path, const std::string& plots
     paths_.push_back(plots_dir + "/" + job.file);
     pngs_.Add(paths_.back() + kPartialSuffix);
   }
-  // the plots split between the gnuplots in order
-  const std::size_t per_process = (jobs.size() + processes_.size() - 1) / processes_.size();
+  // the plots dealt out to the gnuplots in turn (two: tracking and force, tracking_error and
+  // joints; tracking, the costliest to draw, goes with force, the cheapest: box_press's 22 and 14
+  // ms against 13 and 16, tremor_filtering's 30 and 9 against 13 and 16), each gnuplot's script
+  // written by a thread of its own (its datablocks' text is most of the time between the loop's
+  // end and the drawing). gnuplot reads its stdin a byte at a time (1.1 MB of datablocks: 1.1
+  // million read calls, 1.5 s of system time) but a file it loads through stdio: each script goes
+  // to a file beside the plots
+  std::vector<std::vector<std::size_t>> shares(processes_.size());  // the plots of each gnuplot
+  for (std::size_t j = 0; j < jobs.size(); ++j) shares[j % shares.size()].push_back(j);
   for (std::size_t p = 0; p < processes_.size(); ++p) {
-    const std::size_t begin = std::min(jobs.size(), p * per_process);
-    const std::size_t end = std::min(jobs.size(), begin + per_process);
-    if (begin == end) continue;
-    std::string commands;
-    for (std::size_t j = begin; j < end; ++j) commands += jobs[j].commands;
-    std::string script = data.Blocks(commands);
-    for (std::size_t j = begin; j < end; ++j) {
-      script += Script(paths_[j] + kPartialSuffix, jobs[j], spec_, drawing_);
-    }
-    // gnuplot reads its stdin a byte at a time (1.1 MB of datablocks: 1.1 million read calls,
-    // 1.5 s of system time) but a file it loads through stdio: each script goes to a file
-    // beside the plots
-    const std::string file =
-        plots_dir + "/.gnuplot-" + std::to_string(p) + ".gp" + kPartialSuffix;
-    scripts_.Add(file);
-    script_files_.push_back(file);
-    WriteScript(file, script);
-    processes_[p]->set_file(paths_[begin]);
-    processes_[p]->Send("load " + GnuplotQuoted(file) + "\n");
+    if (shares[p].empty()) continue;
+    script_files_.push_back(plots_dir + "/.gnuplot-" + std::to_string(p) + ".gp" + kPartialSuffix);
+    scripts_.Add(script_files_.back());
+    processes_[p]->set_file(paths_[shares[p].front()]);
     started_.push_back(p);
   }
+  const auto send_script = [&](std::size_t s) {
+    const std::size_t p = started_[s];
+    std::string commands;
+    for (const std::size_t j : shares[p]) commands += jobs[j].commands;
+    std::string script = data->Blocks(commands);
+    for (const std::size_t j : shares[p]) {
+      script += Script(paths_[j] + kPartialSuffix, jobs[j], spec_, drawing_);
+    }
+    WriteScript(script_files_[s], script);
+    processes_[p]->Send("load " + GnuplotQuoted(script_files_[s]) + "\n");
+  };
+  std::vector<std::future<void>> others;
+  for (std::size_t s = 1; s < started_.size(); ++s) {
+    others.push_back(std::async(std::launch::async, send_script, s));
+  }
+  std::exception_ptr failure;
+  try {
+    if (!started_.empty()) send_script(0);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  for (std::future<void>& other : others) {
+    try {
+      other.get();
+    } catch (...) {
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
 }
 
 std::string RunPlots::Finish(const std::function<bool()>& cancelled) {

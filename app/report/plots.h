@@ -1,7 +1,8 @@
 #pragma once
 /// Plots of one run, drawn by gnuplot from the run's log.csv (the columns TickLog writes, found by
-/// name in the header row). Each PNG is written by gnuplot as "<name>.partial" and renamed into
-/// place only when every plot has been drawn, so a failure leaves no plot that looks finished.
+/// name in the header row), or from its rows as the log writes them (RunPlots::ObserveRows). Each
+/// PNG is written by gnuplot as "<name>.partial" and renamed into place only when every plot has
+/// been drawn, so a failure leaves no plot that looks finished.
 ///
 ///   tracking.png        target, expected and measured end effector per axis x/y/z [m] over t [s]
 ///   tracking_error.png  |target − ee| and |expected − ee| [m] with the coupling's deadband
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "app/report/atomic_file.h"
+#include "app/report/csv_log_writer.h"
 #include "app/report/gnuplot.h"  // PlotsCancelled
 #include "core/types.h"
 
@@ -62,6 +64,9 @@ struct PlotDrawing {
   /// GPVAL_TERM_XMAX: the ranges it chose and the plot area across the image, in pixels); WritePlots
   /// returns these lines, in panel order per gnuplot process.
   bool print_axes{false};
+  /// Preloaded into every gnuplot to write its PNGs faster (GnuplotProcess; "" for libpng's own
+  /// compression): the pixels are the same either way.
+  std::string png_library{GnuplotPngLibrary()};
 };
 
 /// The files WritePlots writes into its directory, in the order it writes them.
@@ -86,7 +91,9 @@ std::string WritePlots(const std::string& log_csv_path, const std::string& plots
 /// WritePlots in two steps around other work, with its gnuplots started before the log is
 /// complete: construct it when the run starts (its gnuplot starts and loads its terminal and
 /// fonts while the run goes on), Start once log.csv is complete, Finish when the plots are due.
-/// Destroyed before Finish returned, it kills its gnuplot and removes every "*.partial" file.
+/// With ObserveRows, the series are decimated from the rows as the log writes them, so Start
+/// need not read log.csv. Destroyed before Finish returned, it kills its gnuplot and removes
+/// every "*.partial" file.
 class RunPlots {
  public:
   /// Throws std::invalid_argument if spec.Validate() fails. A gnuplot that cannot start is
@@ -96,9 +103,25 @@ class RunPlots {
   RunPlots& operator=(const RunPlots&) = delete;
   ~RunPlots();
 
-  /// Reads the log and hands the plots to gnuplot, on a thread of its own: returns at once.
-  /// Finish throws what WritePlots throws for the log and the folder.
+  /// What to give the log (CsvLogWriter::ObserveRows) to plot its rows as they are written:
+  /// `columns` are the log's, and [t_first, t_last] the span of t the rows are expected to cover
+  /// (a run's planned first and last logged tick), which places the pixel columns before the
+  /// rows come. Start draws from the observed rows only if their first and last t are exactly
+  /// t_first and t_last, and reads log.csv otherwise (a run stopped early): the plots are the
+  /// same either way, as the observed numbers are those the file holds. The observer must not be
+  /// called after Start; it does nothing if `columns` lack one the plots need (Start then reads
+  /// the file, and names what it lacks).
+  CsvLogWriter::RowObserver ObserveRows(const std::vector<std::string>& columns, double t_first,
+                                        double t_last);
+
+  /// Hands the plots to gnuplot, on a thread of its own, from the observed rows or else from
+  /// reading `log_csv_path`: returns at once. Finish throws what WritePlots throws for the log
+  /// and the folder.
   void Start(const std::string& log_csv_path, const std::string& plots_dir);
+
+  /// Whether the plots Start began are drawn from observed rows (else from log.csv); valid
+  /// after Finish.
+  bool drew_observed_rows() const { return drew_observed_rows_; }
 
   /// Waits for the plots Start began and renames them into place; returns and throws as
   /// WritePlots (`cancelled` as there).
@@ -107,8 +130,12 @@ class RunPlots {
  private:
   void Prepare(const std::string& log_csv_path, const std::string& plots_dir);
 
+  struct Observed;  // the rows seen through ObserveRows
+
   PlotSpec spec_;
   PlotDrawing drawing_;
+  std::unique_ptr<Observed> observed_;
+  bool drew_observed_rows_{false};
   std::vector<std::size_t> started_;
   std::vector<std::string> paths_;
   std::vector<std::string> script_files_;

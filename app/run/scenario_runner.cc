@@ -323,6 +323,27 @@ std::unique_ptr<ViewerWindow> OpenViewer(const RigModel& model, const RunOptions
 
 bool HasBound(double bound) { return std::isfinite(bound) && std::abs(bound) < 1e300; }
 
+namespace {
+
+// the ticks RunTicks runs unless it is stopped: a live run (duration_s: .inf) runs until then
+long PlannedTicks(const Scenario& scenario) {
+  return std::isfinite(scenario.duration_s)
+             ? std::lround(scenario.duration_s * scenario.rates.haptic_hz)
+             : std::numeric_limits<long>::max();
+}
+
+}  // namespace
+
+std::optional<std::pair<double, double>> PlannedLogSpan(const Scenario& scenario) {
+  const long ticks = PlannedTicks(scenario);
+  if (!std::isfinite(scenario.duration_s) || ticks <= 0) return std::nullopt;
+  // RunTicks's t of tick k, k * dt; LogSink logs the ticks whose k is a multiple of log_every
+  const double dt = 1.0 / scenario.rates.haptic_hz;
+  const long every = scenario.rates.log_every;
+  const long last = (ticks - 1) / every * every;
+  return std::make_pair(0 * dt, last * dt);
+}
+
 RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
                    const std::atomic<int>* interrupts,
                    const std::atomic<bool>* stop_requested) {
@@ -332,10 +353,7 @@ RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
   StylusSource& stylus = session->stylus();
   HapticDevice& device = session->device();
   const double dt = 1.0 / scenario.rates.haptic_hz;
-  // a live run (duration_s: .inf) runs until it is stopped
-  const long ticks = std::isfinite(scenario.duration_s)
-                         ? std::lround(scenario.duration_s * scenario.rates.haptic_hz)
-                         : std::numeric_limits<long>::max();
+  const long ticks = PlannedTicks(scenario);
 
   // a loop on the wall clock wakes on time even on a busy machine (app/run/realtime_priority.h)
   std::optional<RealtimePriority> priority;
@@ -456,6 +474,9 @@ RunResult WriteRun(const Scenario& scenario, const RunOptions& options, std::str
     folder = std::make_unique<AtomicFolder>(result.out_dir, IsRunOutput);
     dir = *staging = folder->staging();
   }
+  // the plots before the log, so destroyed after it: the log's thread shows them its rows until
+  // the log is committed or destroyed
+  std::unique_ptr<RunPlots> plots;
   std::unique_ptr<CsvLogWriter> log;
   std::unique_ptr<RunMcap> mcap;
   if (options.write_outputs && options.write_log) {
@@ -483,10 +504,13 @@ RunResult WriteRun(const Scenario& scenario, const RunOptions& options, std::str
   // it, and an unpaced run ends sooner with it on another core (tests/bench/mcap_bench.sh)
   if (mcap) mcap->WriteInBackground();
 
-  // the plots' gnuplots start now and load their libraries and fonts while the run goes on
-  std::unique_ptr<RunPlots> plots;
+  // the plots' gnuplots start now and load their libraries and fonts while the run goes on, and
+  // the plots decimate the log's rows as the log's thread writes them
   if (log && options.plots && options.write_outputs) {
     plots = std::make_unique<RunPlots>(PlotSpecOf(scenario, *model));
+    if (const auto span = PlannedLogSpan(scenario)) {
+      log->ObserveRows(plots->ObserveRows(columns, span->first, span->second));
+    }
   }
 
   // the run: one session, its sinks in summary order
@@ -562,6 +586,12 @@ RunResult WriteRun(const Scenario& scenario, const RunOptions& options, std::str
     return interrupts != nullptr && *interrupts > 1;
   };
 
+  // the log is complete now (its thread has written and shown the plots every row): the plots
+  // are drawn from here on, beside the variants, the video's end and the other files
+  if (log) log->Commit();
+  const bool plotting = plots && !abandoning();
+  if (plotting) plots->Start(dir + "/log.csv", dir + "/plots");
+
   // variants: the same scenario with some values changed, figures only (not after an interrupt)
   if (!result.interrupted) {
     for (const Variant& variant : scenario.variants) {
@@ -600,16 +630,12 @@ RunResult WriteRun(const Scenario& scenario, const RunOptions& options, std::str
 
   if (trace) trace->Commit();
   if (options.write_outputs) {
-    // every file complete in the staging folder (run.mcap first: its writes all happen beside the
-    // loop, so a full disk is found here), then the folder swapped in whole: a failure anywhere
-    // before the swap leaves the final folder as it was
+    // every other file complete in the staging folder (run.mcap first: its writes all happen
+    // beside the loop, so a full disk is found here), then the folder swapped in whole: a failure
+    // anywhere before the swap leaves the final folder as it was
     if (mcap) mcap->Commit(SummaryMetadata(scenario, result));
-    if (log) log->Commit();
     WriteFileAtomically(dir + "/scenario.resolved.yaml", ResolvedYaml(scenario));
     WriteFileAtomically(dir + "/summary.json", SummaryJson(scenario, result));
-    // the plots drawn while the report is written (it does not show them)
-    const bool plotting = plots && !abandoning();
-    if (plotting) plots->Start(dir + "/log.csv", dir + "/plots");
     // the report last, of what is in the folder now (an interrupted run's too; a second signal
     // drops it as it drops the plots)
     if (options.report && !abandoning()) {

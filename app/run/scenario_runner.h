@@ -25,8 +25,10 @@
 #include <cmath>
 #include <csignal>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/report/mcap_writer.h"
@@ -104,6 +106,11 @@ struct RunResult {
 RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
                    const std::atomic<int>* interrupts = nullptr,
                    const std::atomic<bool>* stop_requested = nullptr);
+
+/// The t of the first and the last row a whole run of `scenario` logs (RunTicks's t of tick k is
+/// k / haptic_hz; a row every log_every ticks from the first), bit for bit; none for a live run
+/// (duration_s: .inf) or one of no tick. A run stopped early logs a shorter span.
+std::optional<std::pair<double, double>> PlannedLogSpan(const Scenario& scenario);
 
 /// One session's figures with nothing written (a variant's, a test's): RunTicks with the figure
 /// sinks of every run (clock, metrics, interaction, SEIKO's when on, devices), then `extra_sinks`.

@@ -4,6 +4,7 @@
 #include "app/report/plots.h"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +23,8 @@
 #include "app/model/source_tree.h"
 #include "app/model/urdf_chain_loader.h"
 #include "app/report/atomic_file.h"
+#include "app/report/csv_log_writer.h"
+#include "app/report/gnuplot.h"
 #include "app/run/tick_log.h"
 
 namespace teleop::app {
@@ -141,6 +144,75 @@ class ScopedPath {
   bool had_{false};
   std::string old_;
 };
+
+// a PNG as its bytes say (ISO/IEC 15948): the zlib stream's FLEVEL field (RFC 1950, 2.2: 0 for
+// zlib's levels 0-1, 1 for 2-5, 2 for 6, 3 for 7-9), every row's filter type, and the pixels
+// with the filters undone. Only what cairo writes: 8-bit RGB or RGBA, not interlaced.
+struct DecodedPng {
+  int zlib_level_field{-1};
+  std::vector<int> row_filters;
+  std::vector<unsigned char> pixels;
+};
+
+DecodedPng DecodePng(const std::string& path) {
+  const std::vector<unsigned char> bytes = ReadBytes(path);
+  DecodedPng png;
+  std::uint32_t width = 0, height = 0;
+  std::size_t channels = 0;
+  std::vector<unsigned char> idat;
+  for (std::size_t at = 8; at + 12 <= bytes.size();) {
+    const std::uint32_t length = BigEndian32(bytes, at);
+    const std::string type(bytes.begin() + static_cast<long>(at) + 4,
+                           bytes.begin() + static_cast<long>(at) + 8);
+    const auto data = bytes.begin() + static_cast<long>(at) + 8;
+    if (type == "IHDR") {
+      width = BigEndian32(bytes, at + 8);
+      height = BigEndian32(bytes, at + 12);
+      EXPECT_EQ(bytes[at + 16], 8) << path << ": bit depth";
+      channels = bytes[at + 17] == 6 ? 4 : 3;
+      EXPECT_EQ(bytes[at + 20], 0) << path << ": interlaced";
+    } else if (type == "IDAT") {
+      idat.insert(idat.end(), data, data + length);
+    }
+    at += 12 + length;
+  }
+  if (idat.size() < 2) {
+    ADD_FAILURE() << path << ": no image data";
+    return png;
+  }
+  png.zlib_level_field = idat[1] >> 6;
+  const std::size_t stride = width * channels;
+  std::vector<unsigned char> rows(height * (stride + 1));
+  uLongf size = static_cast<uLongf>(rows.size());
+  if (uncompress(rows.data(), &size, idat.data(), static_cast<uLong>(idat.size())) != Z_OK ||
+      size != rows.size()) {
+    ADD_FAILURE() << path << ": image data does not inflate to " << rows.size() << " bytes";
+    return png;
+  }
+  png.pixels.assign(height * stride, 0);
+  for (std::size_t y = 0; y < height; ++y) {
+    const int filter = rows[y * (stride + 1)];
+    png.row_filters.push_back(filter);
+    const unsigned char* in = &rows[y * (stride + 1) + 1];
+    unsigned char* out = &png.pixels[y * stride];
+    const unsigned char* up = y > 0 ? out - stride : nullptr;
+    for (std::size_t x = 0; x < stride; ++x) {
+      const int a = x >= channels ? out[x - channels] : 0;
+      const int b = up ? up[x] : 0;
+      const int c = up && x >= channels ? up[x - channels] : 0;
+      int predicted = 0;
+      if (filter == 1) predicted = a;
+      if (filter == 2) predicted = b;
+      if (filter == 3) predicted = (a + b) / 2;
+      if (filter == 4) {
+        const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+        predicted = pa <= pb && pa <= pc ? a : (pb <= pc ? b : c);
+      }
+      out[x] = static_cast<unsigned char>(in[x] + predicted);
+    }
+  }
+  return png;
+}
 
 TEST(PlotsTest, WritesEveryPlotAsAPngOfTheSpecSize) {
   const std::string dir = FreshDir("ok");
@@ -284,6 +356,86 @@ TEST(PlotsTest, ADecimatedLogIsReadInFewPointsWhateverItsLength) {
   // no script or partial file is left beside the plots
   EXPECT_TRUE(FilesEndingWith(dir + "/plots", ".partial").empty());
   EXPECT_EQ(std::distance(fs::directory_iterator(dir + "/plots"), fs::directory_iterator()), 4);
+}
+
+// libteleop_gnuplot_png.so (app/report/gnuplot_png_preload.cc) changes how gnuplot's PNGs are
+// compressed and nothing else: every plot decodes to the same pixels as with libpng's defaults,
+// its zlib stream says a level of 2 to 5 (the library's 3) instead of the default 6, and every
+// row has the None filter where libpng's adaptive choice picks others
+TEST(PlotsTest, ThePngLibraryWritesThePixelsLibpngWouldAtAFasterSetting) {
+  const std::string dir = FreshDir("png_library");
+  const std::string log = WriteLog(dir, SyntheticLog(LogColumns(), 2000));
+  PlotDrawing plain;
+  plain.png_library = "";
+  PlotDrawing fast;
+  fast.png_library = TELEOP_GNUPLOT_PNG_LIBRARY;
+  WritePlots(log, dir + "/plain", SmallSpec(), {}, plain);
+  WritePlots(log, dir + "/fast", SmallSpec(), {}, fast);
+  for (const std::string& name : kExpectedPlots) {
+    SCOPED_TRACE(name);
+    const DecodedPng a = DecodePng(dir + "/plain/" + name);
+    const DecodedPng b = DecodePng(dir + "/fast/" + name);
+    ASSERT_EQ(a.pixels.size(), 480u * 360u * 3u);
+    EXPECT_TRUE(a.pixels == b.pixels);
+    EXPECT_EQ(a.zlib_level_field, 2);
+    EXPECT_EQ(b.zlib_level_field, 1);
+    EXPECT_NE(std::count(a.row_filters.begin(), a.row_filters.end(), 0), 360);
+    EXPECT_EQ(std::count(b.row_filters.begin(), b.row_filters.end(), 0), 360);
+  }
+}
+
+// the library is preloaded before any other the environment names, and those stay
+TEST(PlotsTest, GnuplotKeepsTheEnvironmentsPreloadsAfterThePngLibrary) {
+  const char* old = std::getenv("LD_PRELOAD");
+  const std::string kept = old != nullptr ? old : "";
+  // a library every process has loaded already, so preloading it changes nothing
+  setenv("LD_PRELOAD", "libc.so.6", 1);
+  GnuplotProcess gnuplot("env", "", TELEOP_GNUPLOT_PNG_LIBRARY);
+  const std::string printed = gnuplot.Finish("print system('printenv LD_PRELOAD')\n");
+  if (old != nullptr) {
+    setenv("LD_PRELOAD", kept.c_str(), 1);
+  } else {
+    unsetenv("LD_PRELOAD");
+  }
+  EXPECT_EQ(printed, std::string(TELEOP_GNUPLOT_PNG_LIBRARY) + ":libc.so.6\n");
+}
+
+// RunPlots fed the rows as CsvLogWriter writes them (CsvLogWriter::ObserveRows) draws the very
+// PNGs WritePlots draws from the file it wrote; a run that ends before the span it was expected
+// to cover is read from the file instead, with the same result
+TEST(PlotsTest, ObservedRowsDrawTheSamePlotsAsTheirLogFile) {
+  const std::vector<std::string> columns = LogColumns();
+  const int rows = 3000;
+  for (const bool stopped_early : {false, true}) {
+    SCOPED_TRACE(stopped_early ? "stopped early" : "whole");
+    const std::string dir = FreshDir(stopped_early ? "observed_early" : "observed");
+    const double t_last = 0.001 * (rows - 1);
+    RunPlots plots(SmallSpec());
+    CsvLogWriter log(dir + "/log.csv", columns);
+    log.ObserveRows(plots.ObserveRows(columns, 0.0, stopped_early ? t_last + 1.0 : t_last));
+    log.WriteInBackground();
+    std::vector<double> row(columns.size());
+    for (int i = 0; i < rows; ++i) {
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        row[c] = columns[c] == "t" ? 0.001 * i
+                 : columns[c] == "contact/in"
+                     ? (i >= rows / 3 && i < 2 * rows / 3 ? 1.0 : 0.0)
+                     : 0.01 * std::sin(0.05 * i + static_cast<double>(c)) + 1e-4 * (i % 7);
+      }
+      log.WriteRow(row.data(), row.size());
+    }
+    log.Commit();
+    plots.Start(dir + "/log.csv", dir + "/observed");
+    plots.Finish();
+    EXPECT_EQ(plots.drew_observed_rows(), !stopped_early);
+    WritePlots(dir + "/log.csv", dir + "/from_file", SmallSpec());
+    for (const std::string& name : kExpectedPlots) {
+      SCOPED_TRACE(name);
+      const std::vector<unsigned char> observed = ReadBytes(dir + "/observed/" + name);
+      EXPECT_GT(observed.size(), 1000u);
+      EXPECT_TRUE(observed == ReadBytes(dir + "/from_file/" + name));
+    }
+  }
 }
 
 TEST(PlotsTest, MissingLogIsAnOutputErrorNamingIt) {
