@@ -337,11 +337,12 @@ long PlannedTicks(const Scenario& scenario) {
 std::optional<std::pair<double, double>> PlannedLogSpan(const Scenario& scenario) {
   const long ticks = PlannedTicks(scenario);
   if (!std::isfinite(scenario.duration_s) || ticks <= 0) return std::nullopt;
-  // RunTicks's t of tick k, k * dt; LogSink logs the ticks whose k is a multiple of log_every
+  // RunTicks's t of tick k is k * dt (0 for the first); LogSink logs the ticks whose k is a
+  // multiple of log_every
   const double dt = 1.0 / scenario.rates.haptic_hz;
   const long every = scenario.rates.log_every;
   const long last = (ticks - 1) / every * every;
-  return std::make_pair(0 * dt, last * dt);
+  return std::make_pair(0.0, last * dt);
 }
 
 RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
