@@ -24,9 +24,9 @@ namespace {
 constexpr const char* kGnuplot = "gnuplot";
 constexpr const char* kMarker = "teleop-plot: ";
 // the nice value every gnuplot runs at (at least): on this 2-core machine box_press's plots took
-// 24.3 % of a whole run at gnuplot's default of 0 and 21.3 % at 10 (medians of 25 runs,
-// tests/bench/plots_bench.sh), the run's loop and writers keeping the CPU gnuplot's start and
-// drawing would take from them
+// 24.3 % of a whole run at gnuplot's default of 0 and 21.3 % at 10 (medians of 25 alternating
+// whole runs of each), the run's loop and writers keeping the CPU gnuplot's start and drawing
+// would take from them
 constexpr int kGnuplotNice = 10;
 
 // the last 12 bytes of every complete PNG: the empty IEND chunk (length 0, "IEND", its CRC)

@@ -4,7 +4,7 @@
 //
 // cairo writes a PNG (cairo_surface_write_to_png_stream) with libpng's defaults: zlib level 6
 // (Z_DEFAULT_COMPRESSION) and, for 8-bit RGB, a filter chosen row by row among all five (the PNG
-// specification, ISO/IEC 15948, 9.6 "Filter selection"; libpng's png_set_filter). A plot is large
+// specification, ISO/IEC 15948, 12.8 "Filter selection"; libpng's png_set_filter). A plot is large
 // flat areas and thin anti-aliased lines: trying five filters on every row costs more than it
 // gains there, and so does the lazy match search of zlib's levels 4 to 9. With zlib level 3
 // (levels 1 to 3 take the same time here and 3 compresses best) and the None filter on every row,
