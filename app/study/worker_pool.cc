@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,6 +25,7 @@ std::string SystemError(const std::string& what) {
 /// The child's side: stdout to /dev/null, run, send the message, leave without running the
 /// parent's atexit handlers or static destructors (they belong to the parent).
 [[noreturn]] void RunChild(int fd, const WorkerPool::Job& job) {
+  ::prctl(PR_SET_NAME, kWorkerProcessName);
   const int null_fd = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
   if (null_fd >= 0) {
     std::fflush(stdout);

@@ -22,6 +22,11 @@
 
 namespace teleop::app {
 
+/// The name every child gives itself (its comm, as ps and top show it; at most 15 characters):
+/// the launcher stays "teleop", so a person, or a test that kills workers, can tell them apart
+/// from it and from what the launcher itself starts.
+inline constexpr const char* kWorkerProcessName = "teleop worker";
+
 /// What a job's child process did.
 struct JobEnd {
   std::size_t job{0};  ///< the job number given to Start

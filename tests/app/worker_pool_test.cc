@@ -7,6 +7,7 @@
 
 #include <csignal>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 
 #include "tests/support/crash_with_signal.h"
@@ -41,6 +42,18 @@ TEST(WorkerPool, ReturnsEachJobsExitCodeAndMessage) {
   EXPECT_EQ(ends.at(8).exit_code, 0);
   EXPECT_EQ(ends.at(8).message, "");
   EXPECT_GT(ends.at(8).wall_s, 0.0);
+}
+
+TEST(WorkerPool, AChildNamesItselfAWorker) {
+  WorkerPool pool;
+  pool.Start(1, [](std::string* message) {
+    std::ifstream comm("/proc/self/comm");
+    std::getline(comm, *message);
+    return 0;
+  });
+  const std::map<std::size_t, JobEnd> ends = WaitForAll(&pool);
+  ASSERT_EQ(ends.size(), 1u);
+  EXPECT_EQ(ends.at(1).message, kWorkerProcessName);
 }
 
 TEST(WorkerPool, AJobThatCrashesEndsOnlyItself) {

@@ -31,6 +31,7 @@
 #include "app/io/time_series_csv.h"
 #include "app/model/source_tree.h"
 #include "app/report/atomic_file.h"
+#include "app/study/worker_pool.h"
 #include "tests/support/child_teleop.h"
 #include "tests/support/temp_file.h"
 
@@ -183,6 +184,14 @@ std::vector<pid_t> ChildrenOf(pid_t pid) {
     for (pid_t child; list >> child;) children.push_back(child);
   }
   return children;
+}
+
+// whether `pid` is a study's worker process (app/study/worker_pool.h names them)
+bool IsWorker(pid_t pid) {
+  std::ifstream comm("/proc/" + std::to_string(pid) + "/comm");
+  std::string name;
+  std::getline(comm, name);
+  return name == kWorkerProcessName;
 }
 
 // waits (up to 30 s) until the processes `pids` have ended
@@ -419,6 +428,9 @@ TEST(CrashSafety, AKilledStudyRunLeavesItsEarlierFolderOrTheNewOneWhole) {
     std::this_thread::sleep_until(begun + std::chrono::duration<double>(delay_s));
     std::vector<pid_t> orphans;
     for (const pid_t w : ChildrenOf(launcher)) {
+      // the launcher's workers only: not what it starts otherwise (LeakSanitizer's tracer, a task
+      // of the launcher's own while it checks for leaks at its exit: killed, the launcher spins)
+      if (!IsWorker(w)) continue;
       const std::vector<pid_t> children = ChildrenOf(w);
       orphans.insert(orphans.end(), children.begin(), children.end());
       kill(w, SIGKILL);
