@@ -174,8 +174,9 @@ target_link_libraries(teleop PRIVATE teleop_app teleop_warnings)
 
 # libteleop_gnuplot_png.so (app/report/gnuplot_png_preload.cc): preloaded into gnuplot by
 # GnuplotProcess, it writes gnuplot's PNGs at zlib level 3 with the None filter (the same pixels,
-# a quarter of libpng's time); found at run time beside `teleop`, so it is built with it, into the same folder.
-# Never instrumented: it runs inside gnuplot, which is not (an ASan runtime must come first).
+# a quarter of libpng's time). Found at run time beside `teleop`, so it is built with it, into the
+# same folder. Never instrumented: it runs inside gnuplot, which is not (an ASan runtime must come
+# first).
 add_library(teleop_gnuplot_png MODULE report/gnuplot_png_preload.cc)
 set_target_properties(teleop_gnuplot_png PROPERTIES PREFIX "lib" OUTPUT_NAME teleop_gnuplot_png
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} COMPILE_OPTIONS "" LINK_OPTIONS "")

@@ -728,19 +728,14 @@ void RunPlots::Prepare(const std::string& log_csv_path, const std::string& plots
     WriteScript(script_files_[s], script);
     processes_[p]->Send("load " + GnuplotQuoted(script_files_[s]) + "\n");
   };
-  std::vector<std::future<void>> others;
-  for (std::size_t s = 1; s < started_.size(); ++s) {
-    others.push_back(std::async(std::launch::async, send_script, s));
+  std::vector<std::future<void>> sending;
+  for (std::size_t s = 0; s < started_.size(); ++s) {
+    sending.push_back(std::async(std::launch::async, send_script, s));
   }
-  std::exception_ptr failure;
-  try {
-    if (!started_.empty()) send_script(0);
-  } catch (...) {
-    failure = std::current_exception();
-  }
-  for (std::future<void>& other : others) {
+  std::exception_ptr failure;  // the first, once every script is through
+  for (std::future<void>& script : sending) {
     try {
-      other.get();
+      script.get();
     } catch (...) {
       if (!failure) failure = std::current_exception();
     }

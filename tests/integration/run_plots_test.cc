@@ -7,7 +7,6 @@
 #include <charconv>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <string>
 #include <utility>
@@ -19,22 +18,19 @@
 #include "app/run/scenario_runner.h"
 #include "app/scenario/scenario_loader.h"
 #include "tests/support/child_teleop.h"
+#include "tests/support/temp_file.h"
 
 namespace teleop::app {
 namespace {
 
 namespace fs = std::filesystem;
 
+// a fresh folder in the running test's own
 std::string FreshDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/run_plots_test/" + name;
+  const std::string dir = testing::TestTempDir() + "/" + name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
-}
-
-std::vector<unsigned char> ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 // the first field of a CSV line as a double
@@ -100,9 +96,9 @@ TEST(RunPlotsTest, ARunsPlotsAreThePlotsOfItsLogFile) {
   WritePlots(options.out_dir + "/log.csv", dir + "/from_file", spec);
   for (const std::string& name : PlotFileNames()) {
     SCOPED_TRACE(name);
-    const std::vector<unsigned char> run = ReadBytes(options.out_dir + "/plots/" + name);
+    const std::string run = testing::ReadWholeFile(options.out_dir + "/plots/" + name);
     EXPECT_GT(run.size(), 10000u);
-    EXPECT_TRUE(run == ReadBytes(dir + "/from_file/" + name));
+    EXPECT_TRUE(run == testing::ReadWholeFile(dir + "/from_file/" + name));
   }
 }
 
@@ -116,15 +112,14 @@ TEST(RunPlotsTest, TeleopWritesItsPlotsThroughThePngLibraryBesideIt) {
   ASSERT_LE(run.code, 1) << run.err;
   for (const std::string& name : PlotFileNames()) {
     SCOPED_TRACE(name);
-    const std::vector<unsigned char> png = ReadBytes(dir + "/out/plots/" + name);
+    const std::string png = testing::ReadWholeFile(dir + "/out/plots/" + name);
     // the zlib header of the first IDAT chunk (RFC 1950, 2.2): FLEVEL 1 is a level of 2 to 5,
     // the library's 3; libpng's default of 6 would be FLEVEL 2
-    const std::string bytes(png.begin(), png.end());
-    const std::size_t idat = bytes.find("IDAT");
+    const std::size_t idat = png.find("IDAT");
     ASSERT_NE(idat, std::string::npos);
     ASSERT_GT(png.size(), idat + 6);
-    EXPECT_EQ(png[idat + 4], 0x78);
-    EXPECT_EQ(png[idat + 5] >> 6, 1);
+    EXPECT_EQ(static_cast<unsigned char>(png[idat + 4]), 0x78);
+    EXPECT_EQ(static_cast<unsigned char>(png[idat + 5]) >> 6, 1);
   }
 }
 
