@@ -76,6 +76,7 @@ add_library(teleop_app STATIC
   report/ros2_messages.cc
   report/gnuplot.cc
   report/plots.cc
+  report/png_deflate.cc
   report/html_report.cc
   report/report_assets.cc
   report/series_decimation.cc
@@ -173,14 +174,15 @@ add_executable(teleop main.cc)
 target_link_libraries(teleop PRIVATE teleop_app teleop_warnings)
 
 # libteleop_gnuplot_png.so (app/report/gnuplot_png_preload.cc): preloaded into gnuplot by
-# GnuplotProcess, it writes gnuplot's PNGs at zlib level 3 with the None filter (the same pixels,
-# a quarter of libpng's time). Found at run time beside `teleop`, so it is built with it, into the
-# same folder. Never instrumented: it runs inside gnuplot, which is not (an ASan runtime must come
-# first).
-add_library(teleop_gnuplot_png MODULE report/gnuplot_png_preload.cc)
+# GnuplotProcess, it writes the image data of gnuplot's RGB PNGs itself (report/png_deflate.cc)
+# and every other PNG at zlib level 3 with the None filter: the same pixels, a fraction of
+# libpng's time. Found at run time beside `teleop`, so it is built with it, into the same folder.
+# Never instrumented: it runs inside gnuplot, which is not (an ASan runtime must come first).
+add_library(teleop_gnuplot_png MODULE report/gnuplot_png_preload.cc report/png_deflate.cc)
 set_target_properties(teleop_gnuplot_png PROPERTIES PREFIX "lib" OUTPUT_NAME teleop_gnuplot_png
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} COMPILE_OPTIONS "" LINK_OPTIONS "")
+target_include_directories(teleop_gnuplot_png PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_options(teleop_gnuplot_png PRIVATE -Wl,--as-needed)
-target_link_libraries(teleop_gnuplot_png PRIVATE ${CMAKE_DL_LIBS} teleop_warnings)
+target_link_libraries(teleop_gnuplot_png PRIVATE ${CMAKE_DL_LIBS} ZLIB::ZLIB teleop_warnings)
 set_target_properties(teleop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(teleop teleop_gnuplot_png)

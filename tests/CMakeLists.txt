@@ -84,6 +84,7 @@ add_executable(app_tests
   app/mujoco_robot_test.cc
   app/mujoco_world_test.cc
   app/plots_test.cc
+  app/png_deflate_test.cc
   app/qp_ipopt_test.cc
   app/recorded_trace_test.cc
   app/report_test.cc
@@ -111,7 +112,7 @@ add_executable(app_tests
   app/yaml_fields_test.cc
 )
 target_include_directories(app_tests PRIVATE ${urdfdom_INCLUDE_DIRS})
-find_package(ZLIB REQUIRED)  # tests/app/plots_test.cc inflates the plots' PNGs
+find_package(ZLIB REQUIRED)  # plots_test and png_deflate_test inflate PNGs' image data
 target_link_libraries(app_tests PRIVATE teleop_app teleop_test_support teleop_kdl_support
   teleop_ipopt_support GTest::gtest_main teleop_warnings
   PkgConfig::ZSTD PkgConfig::LZ4  # tests/app/mcap_test_reader.h decompresses the chunks

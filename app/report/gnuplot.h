@@ -51,8 +51,9 @@ std::string RunGnuplot(const std::string& script, const std::string& file,
                        const std::function<bool()>& cancelled = {});
 
 /// The library that makes gnuplot's PNGs cheaper to write (app/report/gnuplot_png_preload.cc:
-/// zlib level 3 and the None filter instead of libpng's defaults; the same pixels, a quarter
-/// of libpng's time, files about a tenth larger): "libteleop_gnuplot_png.so" in the folder of the
+/// the image data of an RGB PNG compressed by PngDeflate, app/report/png_deflate.h, and any other
+/// at zlib level 3 with the None filter, instead of libpng's defaults; the same pixels, a tenth
+/// of libpng's time, files about a third larger): "libteleop_gnuplot_png.so" in the folder of the
 /// running executable, where the build puts it beside `teleop`. "" when it is not there, or when
 /// its path holds a space or a colon (LD_PRELOAD separates paths with both): gnuplot then writes
 /// its PNGs with libpng's defaults. Looked up once per process.

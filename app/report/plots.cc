@@ -27,8 +27,9 @@ namespace {
 constexpr int kMinSizePx = 64;
 // the gnuplots that draw the four plots, dealt out in turn (Prepare): two. A gnuplot's start costs
 // about 17 ms of CPU (its 82 libraries, fontconfig, cairo; started with the run, so it overlaps
-// the simulation) and each 1200x800 plot 10-16 ms once warm (cairo, and zlib through
-// libteleop_gnuplot_png.so), the first a third more. One gnuplot saves a start's CPU but draws
+// the simulation) and each 1200x800 plot 10-16 ms once warm with its PNG at zlib level 3, the
+// first a third more: cairo's drawing most of it, the compression 4-9 ms, which PngDeflate
+// (libteleop_gnuplot_png.so) now does in 1.5-4. One gnuplot saves a start's CPU but draws
 // all four plots after the loop: on this 2-core machine idle, box_press's plots were 27 % of a
 // whole run with one and 25 % with two (medians of 9 alternating runs). Drawing each plot once
 // during the run, for the second drawing's speed at the end, cost more CPU than it saved

@@ -145,10 +145,13 @@ class ScopedPath {
   std::string old_;
 };
 
-// a PNG as its bytes say (ISO/IEC 15948): the zlib stream's FLEVEL field (RFC 1950, 2.2: 0 for
-// zlib's levels 0-1, 1 for 2-5, 2 for 6, 3 for 7-9), every row's filter type, and the pixels
-// with the filters undone. Only what cairo writes: 8-bit RGB or RGBA, not interlaced.
+// a PNG as its bytes say (ISO/IEC 15948): its chunks' types in order (every chunk's CRC checked),
+// the zlib stream's FLEVEL field (RFC 1950, 2.2: 0 for zlib's levels 0-1, 1 for 2-5, 2 for 6, 3
+// for 7-9), every row's filter type, and the pixels with the filters undone. Only what cairo
+// writes: 8-bit RGB or RGBA, not interlaced.
 struct DecodedPng {
+  std::vector<std::string> chunks;
+  int channels{0};
   int zlib_level_field{-1};
   std::vector<int> row_filters;
   std::vector<unsigned char> pixels;
@@ -165,11 +168,17 @@ DecodedPng DecodePng(const std::string& path) {
     const std::string type(bytes.begin() + static_cast<long>(at) + 4,
                            bytes.begin() + static_cast<long>(at) + 8);
     const auto data = bytes.begin() + static_cast<long>(at) + 8;
+    png.chunks.push_back(type);
+    // the CRC covers the type and the data (ISO/IEC 15948, 5.3)
+    EXPECT_EQ(BigEndian32(bytes, at + 8 + length),
+              crc32(0, &bytes[at + 4], static_cast<uInt>(4 + length)))
+        << path << ": " << type << "'s CRC";
     if (type == "IHDR") {
       width = BigEndian32(bytes, at + 8);
       height = BigEndian32(bytes, at + 12);
       EXPECT_EQ(bytes[at + 16], 8) << path << ": bit depth";
       channels = bytes[at + 17] == 6 ? 4 : 3;
+      png.channels = static_cast<int>(channels);
       EXPECT_EQ(bytes[at + 20], 0) << path << ": interlaced";
     } else if (type == "IDAT") {
       idat.insert(idat.end(), data, data + length);
@@ -360,9 +369,10 @@ TEST(PlotsTest, ADecimatedLogIsReadInFewPointsWhateverItsLength) {
 
 // libteleop_gnuplot_png.so (app/report/gnuplot_png_preload.cc) changes how gnuplot's PNGs are
 // compressed and nothing else: every plot decodes to the same pixels as with libpng's defaults,
-// its zlib stream says a level of 2 to 5 (the library's 3) instead of the default 6, and every
-// row has the None filter where libpng's adaptive choice picks others
-TEST(PlotsTest, ThePngLibraryWritesThePixelsLibpngWouldAtAFasterSetting) {
+// in the same chunks but for the image data, which is one IDAT chunk of PngDeflate (its zlib
+// header says "fastest", where libpng's default level 6 says so), every row with the None filter
+// where libpng's adaptive choice picks others
+TEST(PlotsTest, ThePngLibraryWritesThePixelsLibpngWouldInLessTime) {
   const std::string dir = FreshDir("png_library");
   const std::string log = WriteLog(dir, SyntheticLog(LogColumns(), 2000));
   PlotDrawing plain;
@@ -378,10 +388,37 @@ TEST(PlotsTest, ThePngLibraryWritesThePixelsLibpngWouldAtAFasterSetting) {
     ASSERT_EQ(a.pixels.size(), 480u * 360u * 3u);
     EXPECT_TRUE(a.pixels == b.pixels);
     EXPECT_EQ(a.zlib_level_field, 2);
-    EXPECT_EQ(b.zlib_level_field, 1);
+    EXPECT_EQ(b.zlib_level_field, 0);
+    std::vector<std::string> other_chunks;
+    for (const std::string& chunk : a.chunks) {
+      if (chunk != "IDAT") other_chunks.push_back(chunk);
+    }
+    other_chunks.insert(other_chunks.end() - 1, "IDAT");  // before IEND
+    EXPECT_EQ(b.chunks, other_chunks);
     EXPECT_NE(std::count(a.row_filters.begin(), a.row_filters.end(), 0), 360);
     EXPECT_EQ(std::count(b.row_filters.begin(), b.row_filters.end(), 0), 360);
   }
+}
+
+// an image the library does not write itself (RGBA: pngcairo's "transparent") goes to libpng, at
+// zlib level 3 with the None filter: the same pixels as libpng's defaults
+TEST(PlotsTest, ThePngLibraryLeavesAnRgbaImageToLibpngAtAFasterSetting) {
+  const std::string dir = FreshDir("png_library_rgba");
+  const auto draw = [&](const std::string& file, const std::string& library) {
+    GnuplotProcess gnuplot(file, "", library);
+    gnuplot.Finish("set terminal pngcairo transparent size 320,240\nset output " +
+                   GnuplotQuoted(file) + "\nplot sin(x) lw 2\nunset output\n");
+  };
+  draw(dir + "/plain.png", "");
+  draw(dir + "/fast.png", TELEOP_GNUPLOT_PNG_LIBRARY);
+  const DecodedPng a = DecodePng(dir + "/plain.png");
+  const DecodedPng b = DecodePng(dir + "/fast.png");
+  ASSERT_EQ(b.channels, 4);
+  ASSERT_EQ(a.pixels.size(), 320u * 240u * 4u);
+  EXPECT_TRUE(a.pixels == b.pixels);
+  EXPECT_EQ(a.zlib_level_field, 2);
+  EXPECT_EQ(b.zlib_level_field, 1);
+  EXPECT_EQ(std::count(b.row_filters.begin(), b.row_filters.end(), 0), 240);
 }
 
 // the library is preloaded before any other the environment names, and those stay

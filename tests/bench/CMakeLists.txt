@@ -76,3 +76,13 @@ target_link_libraries(html_report_bench PRIVATE teleop_app benchmark::benchmark 
 # (issue bar: the tick <= 1.5x mj_step):  build/tests/bench/tick_bench
 add_executable(tick_bench tick_bench.cc)
 target_link_libraries(tick_bench PRIVATE teleop_app benchmark::benchmark teleop_warnings)
+
+# compressing a run's four plots: PngDeflate against zlib's levels 1 and 3:
+#   build/tests/bench/png_deflate_bench
+find_package(ZLIB REQUIRED)
+add_executable(png_deflate_bench png_deflate_bench.cc)
+target_link_libraries(png_deflate_bench PRIVATE teleop_app benchmark::benchmark ZLIB::ZLIB
+  teleop_warnings)
+add_dependencies(png_deflate_bench teleop_gnuplot_png)
+target_compile_definitions(png_deflate_bench PRIVATE
+  TELEOP_GNUPLOT_PNG_LIBRARY="$<TARGET_FILE:teleop_gnuplot_png>")

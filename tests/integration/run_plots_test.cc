@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <charconv>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -113,13 +114,20 @@ TEST(RunPlotsTest, TeleopWritesItsPlotsThroughThePngLibraryBesideIt) {
   for (const std::string& name : PlotFileNames()) {
     SCOPED_TRACE(name);
     const std::string png = testing::ReadWholeFile(dir + "/out/plots/" + name);
-    // the zlib header of the first IDAT chunk (RFC 1950, 2.2): FLEVEL 1 is a level of 2 to 5,
-    // the library's 3; libpng's default of 6 would be FLEVEL 2
-    const std::size_t idat = png.find("IDAT");
-    ASSERT_NE(idat, std::string::npos);
-    ASSERT_GT(png.size(), idat + 6);
-    EXPECT_EQ(static_cast<unsigned char>(png[idat + 4]), 0x78);
-    EXPECT_EQ(static_cast<unsigned char>(png[idat + 5]) >> 6, 1);
+    // the chunks after the signature (ISO/IEC 15948, 5.3: length, type, data, CRC): one IDAT,
+    // whose zlib header (RFC 1950, 2.2) says FLEVEL 0, "fastest", PngDeflate's; libpng's default
+    // of zlib level 6 would say FLEVEL 2, in IDAT chunks of 8 KiB
+    std::vector<std::size_t> idats;
+    for (std::size_t at = 8; at + 12 <= png.size();) {
+      std::uint32_t length = 0;
+      for (int i = 0; i < 4; ++i) length = length << 8 | static_cast<unsigned char>(png[at + i]);
+      if (png.compare(at + 4, 4, "IDAT") == 0) idats.push_back(at + 8);
+      at += 12 + length;
+    }
+    ASSERT_EQ(idats.size(), 1u);
+    ASSERT_GT(png.size(), idats[0] + 2);
+    EXPECT_EQ(static_cast<unsigned char>(png[idats[0]]), 0x78);
+    EXPECT_EQ(static_cast<unsigned char>(png[idats[0] + 1]) >> 6, 0);
   }
 }
 
