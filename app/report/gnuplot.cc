@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -23,6 +24,7 @@ namespace {
 
 constexpr const char* kGnuplot = "gnuplot";
 constexpr const char* kMarker = "teleop-plot: ";
+constexpr const char* kDrawnMarker = "teleop-plot-drawn: ";
 // the nice value every gnuplot runs at (at least): on this 2-core machine box_press's plots took
 // 24.3 % of a whole run at gnuplot's default of 0 and 21.3 % at 10 (medians of 25 alternating
 // whole runs of each), the run's loop and writers keeping the CPU gnuplot's start and drawing
@@ -60,7 +62,7 @@ std::string GnuplotMessage(const std::string& output) {
     start = end + 1;
     if (line.rfind(kStdinLine, 0) == 0) line.erase(0, std::strlen(kStdinLine));
     if (line.empty() || line == previous || line.rfind(kMarker, 0) == 0 ||
-        line.rfind("gnuplot>", 0) == 0 ||
+        line.rfind(kDrawnMarker, 0) == 0 || line.rfind("gnuplot>", 0) == 0 ||
         line.rfind("multiplot>", 0) == 0 || line.find_first_not_of("^ ") == std::string::npos) {
       continue;
     }
@@ -87,6 +89,8 @@ std::string GnuplotNumber(double value) {
 std::string GnuplotFileMarker(const std::string& file) {
   return "print " + GnuplotQuoted(kMarker + file) + "\n";
 }
+
+std::string GnuplotDrawnLine(const std::string& file) { return kDrawnMarker + file; }
 
 namespace {
 
@@ -215,18 +219,22 @@ void GnuplotProcess::Send(const std::string& text) {
   }
 }
 
-std::string GnuplotProcess::Finish(const std::string& script,
-                                   const std::function<bool()>& cancelled) {
-  if (!error_.empty()) throw OutputError(file_ + ": " + error_);
-  pending_ += script;
-  std::string output;
+bool GnuplotProcess::Pump(const std::string& line, const std::function<bool()>& cancelled) {
   for (;;) {
-    const bool sending = !stdin_closed_;
+    // a complete line printed since the last search: `line` found, or searched past
+    for (std::size_t end;
+         !line.empty() && (end = output_.find('\n', searched_)) != std::string::npos;) {
+      const bool found = output_.compare(searched_, end - searched_, line) == 0;
+      searched_ = end + 1;
+      if (found) return true;
+    }
+    // while awaiting a line, stdin stays open once all is sent; for the end it is closed then
+    const bool sending = !stdin_closed_ && (!pending_.empty() || line.empty());
     pollfd p{fd_, static_cast<short>(POLLIN | (sending ? POLLOUT : 0)), 0};
     const int ready = poll(&p, 1, cancelled ? 20 : -1);
     if (ready < 0) {
       if (errno == EINTR) continue;
-      break;
+      return false;
     }
     if (cancelled && cancelled()) {
       kill(pid_, SIGKILL);
@@ -236,7 +244,7 @@ std::string GnuplotProcess::Finish(const std::string& script,
       while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
       }
       pid_ = -1;
-      throw PlotsCancelled(SplitMarkers(output, file_).first + ": cancelled");
+      throw PlotsCancelled(SplitMarkers(output_, file_).first + ": cancelled");
     }
     if (ready == 0) continue;
     if (sending && (p.revents & (POLLOUT | POLLERR | POLLHUP))) {
@@ -246,7 +254,7 @@ std::string GnuplotProcess::Finish(const std::string& script,
       if (n > 0) pending_.erase(0, static_cast<std::size_t>(n));
       // gnuplot is gone (EPIPE): stop writing, its exit status tells the rest
       if (n < 0 && errno != EAGAIN && errno != EINTR) pending_.clear();
-      if (pending_.empty()) {
+      if (pending_.empty() && line.empty()) {
         shutdown(fd_, SHUT_WR);
         stdin_closed_ = true;
       }
@@ -255,16 +263,18 @@ std::string GnuplotProcess::Finish(const std::string& script,
       char buffer[4096];
       const ssize_t n = read(fd_, buffer, sizeof(buffer));
       if (n > 0) {
-        output.append(buffer, static_cast<std::size_t>(n));
+        output_.append(buffer, static_cast<std::size_t>(n));
       } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {
-        break;
+        return false;
       }
     }
   }
+}
+
+std::string GnuplotProcess::Reap() {
   close(fd_);
   fd_ = -1;
-
-  const auto [failed, rest] = SplitMarkers(output, file_);
+  const auto [failed, rest] = SplitMarkers(output_, file_);
   int status = 0;
   while (waitpid(pid_, &status, 0) < 0) {
     if (errno != EINTR) {
@@ -282,6 +292,25 @@ std::string GnuplotProcess::Finish(const std::string& script,
                       std::to_string(WEXITSTATUS(status)) + "): " + GnuplotMessage(rest));
   }
   return rest;
+}
+
+void GnuplotProcess::SendAndAwait(const std::string& text, const std::string& line,
+                                  const std::function<bool()>& cancelled) {
+  if (!error_.empty()) throw OutputError(file_ + ": " + error_);
+  if (fd_ < 0 || stdin_closed_) throw std::logic_error("GnuplotProcess: awaited after Finish");
+  pending_ += text;
+  if (Pump(line, cancelled)) return;
+  // gnuplot ended before printing the line: its exit status and messages say why
+  Reap();
+  throw OutputError(SplitMarkers(output_, file_).first + ": gnuplot ended before '" + line + "'");
+}
+
+std::string GnuplotProcess::Finish(const std::string& script,
+                                   const std::function<bool()>& cancelled) {
+  if (!error_.empty()) throw OutputError(file_ + ": " + error_);
+  pending_ += script;
+  Pump("", cancelled);
+  return Reap();
 }
 
 std::string RunGnuplot(const std::string& script, const std::string& file,

@@ -41,6 +41,11 @@ std::string GnuplotPngTerminal(int width_px, int height_px);
 /// gnuplot prints "teleop-plot: <file>", so a failure names the plot it failed in.
 std::string GnuplotFileMarker(const std::string& file);
 
+/// The line a script prints (`print` GnuplotQuoted of it) once the plot into `file` is drawn and
+/// its file closed, for GnuplotProcess::SendAndAwait: "teleop-plot-drawn: <file>". Left out of
+/// gnuplot's messages in errors.
+std::string GnuplotDrawnLine(const std::string& file);
+
 /// Runs gnuplot with `script` on stdin and returns what it printed (stdout and stderr, without
 /// the GnuplotFileMarker lines). Throws OutputError naming the file of the last
 /// GnuplotFileMarker gnuplot printed (`file` before any) unless it exits with 0: gnuplot missing
@@ -79,17 +84,33 @@ class GnuplotProcess {
   /// Sends `text` now, as far as the socket takes it without waiting (Finish sends the rest).
   void Send(const std::string& text);
 
+  /// Sends `text` after what was sent and waits until gnuplot prints the line `line` (e.g. of a
+  /// `print` at the end of `text`), keeping stdin open for more; what gnuplot printed is kept for
+  /// Finish. Throws as RunGnuplot if gnuplot ends first (its exit status and messages), and
+  /// PlotsCancelled as there.
+  void SendAndAwait(const std::string& text, const std::string& line,
+                    const std::function<bool()>& cancelled = {});
+
   /// Sends `script` after what was sent, closes gnuplot's stdin and waits for it to exit: returns
-  /// and throws as RunGnuplot.
+  /// (all gnuplot printed) and throws as RunGnuplot.
   std::string Finish(const std::string& script, const std::function<bool()>& cancelled = {});
 
  private:
+  // sends what is pending and reads what gnuplot prints into output_: until it prints the line
+  // `line` (true), or with `line` empty until it closes its end, stdin closed once all is sent
+  // (false, as when gnuplot ends first); kills gnuplot and throws PlotsCancelled on `cancelled`
+  bool Pump(const std::string& line, const std::function<bool()>& cancelled);
+  // waits for gnuplot's exit: its output without the markers, or OutputError
+  std::string Reap();
+
   std::string file_;
   std::string error_;  // gnuplot could not start
   pid_t pid_{-1};
   int fd_{-1};
   bool stdin_closed_{false};
-  std::string pending_;  // sent by Finish
+  std::string pending_;      // sent by Pump
+  std::string output_;       // what gnuplot printed
+  std::size_t searched_{0};  // output_ up to here searched for an awaited line
 };
 
 /// Renames every "<path>.partial" of `paths` to <path>, after checking that all exist (else

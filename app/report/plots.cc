@@ -1,6 +1,7 @@
 #include "app/report/plots.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
@@ -11,6 +12,7 @@
 #include <exception>
 #include <fstream>
 #include <future>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -25,13 +27,13 @@ namespace teleop::app {
 namespace {
 
 constexpr int kMinSizePx = 64;
-// the gnuplots that draw the four plots, dealt out in turn (Prepare): two. A gnuplot's start costs
-// about 17 ms of CPU (its 82 libraries, fontconfig, cairo; started with the run, so it overlaps
-// the simulation) and each 1200x800 plot 10-16 ms once warm with its PNG at zlib level 3, the
-// first a third more: cairo's drawing most of it, the compression 4-9 ms, which PngDeflate
-// (libteleop_gnuplot_png.so) now does in 1.5-4. One gnuplot saves a start's CPU but draws
-// all four plots after the loop: on this 2-core machine idle, box_press's plots were 27 % of a
-// whole run with one and 25 % with two (medians of 9 alternating runs). Drawing each plot once
+// the gnuplots that draw the four plots, each handed the next as it becomes free (Prepare): two. A
+// gnuplot's start costs about 17 ms of CPU (its 82 libraries, fontconfig, cairo; started with the
+// run, so it overlaps the simulation) and each 1200x800 plot 10-16 ms once warm with its PNG at
+// zlib level 3, the first a third more: cairo's drawing most of it, the compression 4-9 ms, which
+// PngDeflate (libteleop_gnuplot_png.so) now does in 1.5-4. One gnuplot saves a start's CPU but
+// draws all four plots after the loop: on this 2-core machine idle, box_press's plots were 27 % of
+// a whole run with one and 25 % with two (medians of 9 alternating runs). Drawing each plot once
 // during the run, for the second drawing's speed at the end, cost more CPU than it saved
 constexpr std::size_t kGnuplotProcesses = 2;
 constexpr int kMaxSizePx = 8192;
@@ -702,50 +704,72 @@ void RunPlots::Prepare(const std::string& log_csv_path, const std::string& plots
     paths_.push_back(plots_dir + "/" + job.file);
     pngs_.Add(paths_.back() + kPartialSuffix);
   }
-  // the plots dealt out to the gnuplots in turn (two: tracking and force, tracking_error and
-  // joints; tracking, the costliest to draw, goes with force, the cheapest: box_press's 22 and 14
-  // ms against 13 and 16, tremor_filtering's 30 and 9 against 13 and 16), each gnuplot's script
-  // written by a thread of its own (its datablocks' text is most of the time between the loop's
-  // end and the drawing). gnuplot reads its stdin a byte at a time (1.1 MB of datablocks: 1.1
-  // million read calls, 1.5 s of system time) but a file it loads through stdio: each script goes
-  // to a file beside the plots
-  std::vector<std::vector<std::size_t>> shares(processes_.size());  // the plots of each gnuplot
-  for (std::size_t j = 0; j < jobs.size(); ++j) shares[j % shares.size()].push_back(j);
-  for (std::size_t p = 0; p < processes_.size(); ++p) {
-    if (shares[p].empty()) continue;
-    script_files_.push_back(plots_dir + "/.gnuplot-" + std::to_string(p) + ".gp" + kPartialSuffix);
+  // each plot's script (its datablocks and commands) written to a file beside the plots by a
+  // thread of its own (the datablocks' text is most of the time between the loop's end and the
+  // drawing): gnuplot reads its stdin a byte at a time (1.1 MB of datablocks: 1.1 million read
+  // calls, 1.5 s of system time) but a file it loads through stdio
+  std::vector<std::shared_future<void>> written;  // waited for by the gnuplots' threads too
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    script_files_.push_back(plots_dir + "/.gnuplot-" + std::to_string(j) + ".gp" + kPartialSuffix);
     scripts_.Add(script_files_.back());
-    processes_[p]->set_file(paths_[shares[p].front()]);
-    started_.push_back(p);
+    written.push_back(std::async(std::launch::async, [&, j] {
+      WriteScript(script_files_[j],
+                  data->Blocks(jobs[j].commands) +
+                      Script(paths_[j] + kPartialSuffix, jobs[j], spec_, drawing_) + "print " +
+                      GnuplotQuoted(GnuplotDrawnLine(paths_[j])) + "\n");
+    }));
   }
-  const auto send_script = [&](std::size_t s) {
-    const std::size_t p = started_[s];
-    std::string commands;
-    for (const std::size_t j : shares[p]) commands += jobs[j].commands;
-    std::string script = data->Blocks(commands);
-    for (const std::size_t j : shares[p]) {
-      script += Script(paths_[j] + kPartialSuffix, jobs[j], spec_, drawing_);
+  // the plots handed out as the gnuplots become free, the costliest first (tracking, joints, then
+  // tracking_error and force: box_press's 22, 16, 13 and 14 ms of drawing, tremor_filtering's
+  // tracking 30): whichever gnuplot the machine gives more time takes more of them
+  static constexpr std::size_t kCostliestFirst[] = {0, 3, 1, 2};
+  static_assert(std::size(kCostliestFirst) == 4, "every plot of PlotFileNames()");
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  const auto draw = [&](std::size_t p) {
+    for (std::size_t k; !failed && (k = next++) < jobs.size();) {
+      const std::size_t j = kCostliestFirst[k];
+      written[j].wait();
+      processes_[p]->set_file(paths_[j]);
+      try {
+        // an error in a loaded script returns gnuplot to its stdin, which stays open here: the
+        // error ends gnuplot then (exit status 1, as at the end of its input before)
+        processes_[p]->SendAndAwait("load " + GnuplotQuoted(script_files_[j]) +
+                                        "\nif (GPVAL_ERRNO != 0) { exit status 1 }\n",
+                                    GnuplotDrawnLine(paths_[j]), [this] { return cancel_.load(); });
+      } catch (...) {
+        failed = true;
+        throw;
+      }
     }
-    WriteScript(script_files_[s], script);
-    processes_[p]->Send("load " + GnuplotQuoted(script_files_[s]) + "\n");
   };
-  std::vector<std::future<void>> sending;
-  for (std::size_t s = 0; s < started_.size(); ++s) {
-    sending.push_back(std::async(std::launch::async, send_script, s));
-  }
-  std::exception_ptr failure;  // the first, once every script is through
-  for (std::future<void>& script : sending) {
-    try {
-      script.get();
-    } catch (...) {
-      if (!failure) failure = std::current_exception();
+  for (std::size_t p = 0; p < std::min(processes_.size(), jobs.size()); ++p) started_.push_back(p);
+  std::vector<std::future<void>> drawing;
+  for (const std::size_t p : started_) drawing.push_back(std::async(std::launch::async, draw, p));
+  std::exception_ptr failure;  // the first, once every script is written and every gnuplot done
+  const auto collect = [&failure](auto& futures) {
+    for (auto& f : futures) {
+      try {
+        f.get();
+      } catch (...) {
+        if (!failure) failure = std::current_exception();
+      }
     }
-  }
+  };
+  collect(written);  // a script not written, before the gnuplot that could not load it
+  collect(drawing);
   if (failure) std::rethrow_exception(failure);
 }
 
 std::string RunPlots::Finish(const std::function<bool()>& cancelled) {
-  if (preparing_.valid()) preparing_.get();  // its errors (the log, the folder) first
+  // the drawing, with its errors (the log, the folder, gnuplot) first; asked to stop, the
+  // gnuplots drawing are killed and Prepare throws PlotsCancelled
+  if (preparing_.valid()) {
+    while (preparing_.wait_for(std::chrono::milliseconds(20)) != std::future_status::ready) {
+      if (cancelled && cancelled()) cancel_ = true;
+    }
+    preparing_.get();
+  }
   std::vector<std::future<std::string>> running;
   for (const std::size_t p : started_) {
     running.push_back(std::async(std::launch::async, [this, &cancelled, p] {

@@ -12,6 +12,7 @@
 ///
 /// Needs `gnuplot` (Debian gnuplot-nox, 5.4 or later, pngcairo terminal) on PATH.
 
+#include <atomic>
 #include <functional>
 #include <future>
 #include <memory>
@@ -142,6 +143,7 @@ class RunPlots {
   PartialFiles pngs_;     // renamed into place by Finish
   PartialFiles scripts_;  // always removed
   std::future<void> preparing_;
+  std::atomic<bool> cancel_{false};  // Finish was asked to stop: the drawing stops
   // last, so destroyed first: no gnuplot still writes when the partial files are removed
   std::vector<std::unique_ptr<GnuplotProcess>> processes_;
 };
