@@ -708,10 +708,12 @@ void RunPlots::Prepare(const std::string& log_csv_path, const std::string& plots
   // thread of its own (the datablocks' text is most of the time between the loop's end and the
   // drawing): gnuplot reads its stdin a byte at a time (1.1 MB of datablocks: 1.1 million read
   // calls, 1.5 s of system time) but a file it loads through stdio
-  std::vector<std::shared_future<void>> written;  // waited for by the gnuplots' threads too
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     script_files_.push_back(plots_dir + "/.gnuplot-" + std::to_string(j) + ".gp" + kPartialSuffix);
     scripts_.Add(script_files_.back());
+  }
+  std::vector<std::shared_future<void>> written;  // waited for by the gnuplots' threads too
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
     written.push_back(std::async(std::launch::async, [&, j] {
       WriteScript(script_files_[j],
                   data->Blocks(jobs[j].commands) +
