@@ -728,6 +728,8 @@ void RunPlots::Prepare(const std::string& log_csv_path, const std::string& plots
   static_assert(std::size(kCostliestFirst) == 4, "every plot of PlotFileNames()");
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
+  // each gnuplot's failure, with the place in kCostliestFirst of the plot it failed in
+  std::vector<std::pair<std::size_t, std::exception_ptr>> failures(processes_.size());
   const auto draw = [&](std::size_t p) {
     for (std::size_t k; !failed && (k = next++) < jobs.size();) {
       const std::size_t j = kCostliestFirst[k];
@@ -740,26 +742,29 @@ void RunPlots::Prepare(const std::string& log_csv_path, const std::string& plots
                                         "\nif (GPVAL_ERRNO != 0) { exit status 1 }\n",
                                     GnuplotDrawnLine(paths_[j]), [this] { return cancel_.load(); });
       } catch (...) {
+        failures[p] = {k, std::current_exception()};
         failed = true;
-        throw;
+        return;
       }
     }
   };
   for (std::size_t p = 0; p < std::min(processes_.size(), jobs.size()); ++p) started_.push_back(p);
   std::vector<std::future<void>> drawing;
   for (const std::size_t p : started_) drawing.push_back(std::async(std::launch::async, draw, p));
-  std::exception_ptr failure;  // the first, once every script is written and every gnuplot done
-  const auto collect = [&failure](auto& futures) {
-    for (auto& f : futures) {
-      try {
-        f.get();
-      } catch (...) {
-        if (!failure) failure = std::current_exception();
-      }
+  for (std::future<void>& f : drawing) f.wait();
+  for (std::shared_future<void>& f : written) f.wait();
+  // a script not written first (the gnuplot that could not load it fails after), then the
+  // failure in the plot handed out first, whichever gnuplot took it (both fail when gnuplot
+  // cannot start: the error names tracking.png either way)
+  for (std::shared_future<void>& f : written) f.get();
+  std::exception_ptr failure;
+  std::size_t first = jobs.size();
+  for (const auto& [k, error] : failures) {
+    if (error && k < first) {
+      first = k;
+      failure = error;
     }
-  };
-  collect(written);  // a script not written, before the gnuplot that could not load it
-  collect(drawing);
+  }
   if (failure) std::rethrow_exception(failure);
 }
 
