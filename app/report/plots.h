@@ -82,9 +82,9 @@ std::vector<std::string> PlotFileNames();
 ///
 /// The log is read once, streaming (memory O(width_px), whatever its length); its first and last
 /// t span every time plot's x axis, the plot area of the time plots is fixed at 96 px from the
-/// left and 192 px from the right edge (the legend's room), and one gnuplot draws the four plots
-/// from the series as datablocks (shortest round-trip numbers). Returns the
-/// lines PlotDrawing::print_axes asks for ("" without).
+/// left and 192 px from the right edge (the legend's room), and two gnuplots draw the four plots
+/// from the series as datablocks (shortest round-trip numbers), each handed the next plot as it
+/// is free, the costliest first. Returns the lines PlotDrawing::print_axes asks for ("" without).
 std::string WritePlots(const std::string& log_csv_path, const std::string& plots_dir,
                        const PlotSpec& spec, const std::function<bool()>& cancelled = {},
                        const PlotDrawing& drawing = {});

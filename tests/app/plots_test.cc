@@ -509,6 +509,20 @@ TEST(PlotsTest, NoGnuplotOnPathIsAnOutputErrorNamingThePlot) {
   EXPECT_TRUE(FilesEndingWith(dir + "/plots", ".partial").empty());
 }
 
+// asked to stop, Finish kills the gnuplots wherever they are (drawing a plot, or waiting for the
+// next) and throws PlotsCancelled; no plot and no partial file is left
+TEST(PlotsTest, FinishAskedToStopLeavesNoPlot) {
+  const std::string dir = FreshDir("cancelled");
+  const std::string log = WriteLog(dir, SyntheticLog(LogColumns(), 2000));
+  {
+    RunPlots plots(SmallSpec());
+    plots.Start(log, dir + "/plots");
+    EXPECT_THROW(plots.Finish([] { return true; }), PlotsCancelled);
+  }
+  EXPECT_TRUE(FilesEndingWith(dir + "/plots", ".png").empty());
+  EXPECT_TRUE(FilesEndingWith(dir + "/plots", ".partial").empty());
+}
+
 TEST(PlotsTest, LogWithoutRowsIsAnOutputErrorNamingIt) {
   const std::string dir = FreshDir("no_rows");
   const std::string log = WriteLog(dir, SyntheticLog(LogColumns(), 0));
