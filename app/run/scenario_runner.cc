@@ -282,16 +282,6 @@ RunReport RunViewed(Session* session, const std::vector<TickSink*>& sinks, LiveV
   return report;
 }
 
-// what the plots and the report draw that the log does not hold
-PlotSpec PlotSpecOf(const Scenario& scenario, const RigModel& model) {
-  PlotSpec spec;
-  spec.deadband_m = scenario.haptics.coupling.deadband_m;
-  spec.max_force_n = scenario.haptics.coupling.max_force_n;
-  spec.lower_rad = model.robot_table().lower_rad;
-  spec.upper_rad = model.robot_table().upper_rad;
-  return spec;
-}
-
 SessionPacing PacingOf(const RunOptions& options) {
   SessionPacing pacing;
   pacing.wall_clock = options.view || !std::isnan(options.speed);
@@ -322,6 +312,15 @@ std::unique_ptr<ViewerWindow> OpenViewer(const RigModel& model, const RunOptions
 }  // namespace
 
 bool HasBound(double bound) { return std::isfinite(bound) && std::abs(bound) < 1e300; }
+
+PlotSpec PlotSpecOf(const Scenario& scenario, const RigModel& model) {
+  PlotSpec spec;
+  spec.deadband_m = scenario.haptics.coupling.deadband_m;
+  spec.max_force_n = scenario.haptics.coupling.max_force_n;
+  spec.lower_rad = model.robot_table().lower_rad;
+  spec.upper_rad = model.robot_table().upper_rad;
+  return spec;
+}
 
 namespace {
 

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "app/report/mcap_writer.h"
+#include "app/report/plots.h"
 #include "app/run/rig_model.h"
 #include "app/run/run_metrics.h"
 #include "app/run/session.h"
@@ -106,6 +107,10 @@ struct RunResult {
 RunReport RunTicks(Session* session, const std::vector<TickSink*>& sinks,
                    const std::atomic<int>* interrupts = nullptr,
                    const std::atomic<bool>* stop_requested = nullptr);
+
+/// What a run's plots and report draw that its log does not hold: the coupling's deadband and
+/// force limit, the arm's joint limits.
+PlotSpec PlotSpecOf(const Scenario& scenario, const RigModel& model);
 
 /// The t of the first and the last row a whole run of `scenario` logs (RunTicks's t of tick k is
 /// k / haptic_hz; a row every log_every ticks from the first), bit for bit; none for a live run

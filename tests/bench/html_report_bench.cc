@@ -27,13 +27,9 @@ void BM_WriteRunReportBoxPress(benchmark::State& state) {
   options.plots = false;
   options.report = false;
   RunScenario(scenario, options);
-  const std::shared_ptr<const RigModel> model = RigModel::Build(scenario);
   RunReportSpec spec;
   spec.run_dir = dir;
-  spec.plot.deadband_m = scenario.haptics.coupling.deadband_m;
-  spec.plot.max_force_n = scenario.haptics.coupling.max_force_n;
-  spec.plot.lower_rad = model->robot_table().lower_rad;
-  spec.plot.upper_rad = model->robot_table().upper_rad;
+  spec.plot = PlotSpecOf(scenario, *RigModel::Build(scenario));
   for (auto _ : state) WriteRunReport(spec);
   state.counters["bytes"] =
       static_cast<double>(std::filesystem::file_size(dir + "/" + ReportFileName()));

@@ -85,15 +85,10 @@ const std::vector<Scanlines>& Plots(const std::string& scenario_name) {
   options.plots = false;
   options.report = false;
   RunScenario(scenario, options);
-  const std::shared_ptr<const RigModel> model = RigModel::Build(scenario);
-  PlotSpec spec;
-  spec.deadband_m = scenario.haptics.coupling.deadband_m;
-  spec.max_force_n = scenario.haptics.coupling.max_force_n;
-  spec.lower_rad = model->robot_table().lower_rad;
-  spec.upper_rad = model->robot_table().upper_rad;
   PlotDrawing drawing;
   drawing.png_library = TELEOP_GNUPLOT_PNG_LIBRARY;
-  WritePlots(dir + "/log.csv", dir + "/plots", spec, {}, drawing);
+  WritePlots(dir + "/log.csv", dir + "/plots", PlotSpecOf(scenario, *RigModel::Build(scenario)), {},
+             drawing);
   for (const std::string& name : PlotFileNames()) {
     plots.push_back(ReadScanlines(dir + "/plots/" + name));
   }

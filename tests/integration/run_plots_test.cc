@@ -87,13 +87,8 @@ TEST(RunPlotsTest, ARunsPlotsAreThePlotsOfItsLogFile) {
   options.mcap = false;
   RunScenario(scenario, options);
 
-  // the spec the runner draws with: the coupling's deadband and force limit, the arm's limits
-  PlotSpec spec;
-  spec.deadband_m = scenario.haptics.coupling.deadband_m;
-  spec.max_force_n = scenario.haptics.coupling.max_force_n;
-  const auto model = RigModel::Build(scenario);
-  spec.lower_rad = model->robot_table().lower_rad;
-  spec.upper_rad = model->robot_table().upper_rad;
+  // the spec the runner draws with
+  const PlotSpec spec = PlotSpecOf(scenario, *RigModel::Build(scenario));
   WritePlots(options.out_dir + "/log.csv", dir + "/from_file", spec);
   for (const std::string& name : PlotFileNames()) {
     SCOPED_TRACE(name);
