@@ -748,9 +748,10 @@ void RunPlots::Prepare(const std::string& log_csv_path, const std::string& plots
       }
     }
   };
-  for (std::size_t p = 0; p < std::min(processes_.size(), jobs.size()); ++p) started_.push_back(p);
   std::vector<std::future<void>> drawing;
-  for (const std::size_t p : started_) drawing.push_back(std::async(std::launch::async, draw, p));
+  for (std::size_t p = 0; p < processes_.size(); ++p) {
+    drawing.push_back(std::async(std::launch::async, draw, p));
+  }
   for (std::future<void>& f : drawing) f.wait();
   for (std::shared_future<void>& f : written) f.wait();
   // a script not written first (the gnuplot that could not load it fails after), then the
@@ -778,7 +779,7 @@ std::string RunPlots::Finish(const std::function<bool()>& cancelled) {
     preparing_.get();
   }
   std::vector<std::future<std::string>> running;
-  for (const std::size_t p : started_) {
+  for (std::size_t p = 0; p < processes_.size(); ++p) {
     running.push_back(std::async(std::launch::async, [this, &cancelled, p] {
       return processes_[p]->Finish("", cancelled);
     }));

@@ -137,7 +137,6 @@ class RunPlots {
   PlotDrawing drawing_;
   std::unique_ptr<Observed> observed_;
   bool drew_observed_rows_{false};
-  std::vector<std::size_t> started_;
   std::vector<std::string> paths_;
   std::vector<std::string> script_files_;
   PartialFiles pngs_;     // renamed into place by Finish

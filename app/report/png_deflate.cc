@@ -171,9 +171,11 @@ PngDeflate::PngDeflate(std::size_t width_px, std::size_t bytes_per_pixel)
       previous_row_(scanline_bytes_),
       adler_(static_cast<std::uint32_t>(adler32(0, nullptr, 0))),
       rows_in_window_(scanline_bytes_ <= kWindowBytes) {
-  distances_ = {bytes_per_pixel, scanline_bytes_};  // the pixel before, the pixel above
+  // the pixel before, the pixel above (a distance of 1 in its place beyond the window: unused)
+  const std::size_t distances[kDistances] = {bytes_per_pixel,
+                                             rows_in_window_ ? scanline_bytes_ : 1};
   for (std::size_t k = 0; k < kDistances; ++k) {
-    const std::size_t distance = k == 0 || rows_in_window_ ? distances_[k] : 1;
+    const std::size_t distance = distances[k];
     distance_code_[k] = DistanceCode(distance);
     distance_extra_[k] = static_cast<std::uint32_t>(distance - kDistanceBase[distance_code_[k]]);
   }
@@ -222,13 +224,13 @@ void PngDeflate::AddRow(const std::uint8_t* pixels) {
   for (std::size_t i = 0; i < scanline_bytes_;) {
     const std::size_t limit = std::min(kMaxMatch, scanline_bytes_ - i);
     std::size_t best = 0, length = i >= bpp ? CommonLength(row + i, row + i - bpp, limit) : 0;
-    const auto consider = [&](std::size_t k, std::size_t candidate) {
-      if (candidate > length) {
-        best = k;
-        length = candidate;
+    if (up && length < limit) {
+      const std::size_t length_above = CommonLength(row + i, above + i, limit);
+      if (length_above > length) {
+        best = 1;
+        length = length_above;
       }
-    };
-    if (up && length < limit) consider(1, CommonLength(row + i, above + i, limit));
+    }
     if (length >= kMinMatch) {
       symbols_.push_back(kMatch | static_cast<std::uint32_t>(best) << kDistanceShift |
                          static_cast<std::uint32_t>(length));

@@ -52,7 +52,6 @@ class PngDeflate {
   // within the window), their codes and their extra bits' values
   static constexpr std::size_t kDistances = 2;
   bool rows_in_window_;
-  std::array<std::size_t, kDistances> distances_{};
   std::array<std::size_t, kDistances> distance_code_{};
   std::array<std::uint32_t, kDistances> distance_extra_{};
   // the block so far: its literals and matches, and how often each code is used
